@@ -1,0 +1,1 @@
+# fastddsgen-generated message library (filled by the foundation work)
