@@ -1,0 +1,382 @@
+#include "gust/mapping/map_builder.hpp"
+
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "gust_octree.hpp"
+
+namespace gust::mapping {
+
+using detail::GustOcTree;
+using detail::KeyHashSet;
+
+// ---------------------------------------------------------------------------------------
+// Private helpers
+
+namespace detail {
+
+int GustOcTree::update_key(const octomap::OcTreeKey& key, float log_odds, bool lazy) {
+  octomap::OcTreeNode* leaf = search(key);
+  if (leaf && ((log_odds >= 0 && leaf->getLogOdds() >= clamping_thres_max) ||
+               (log_odds <= 0 && leaf->getLogOdds() <= clamping_thres_min)))
+    return -1;
+  const int before = leaf ? (isNodeOccupied(leaf) ? 2 : 1) : 0;
+  bool created_root = false;
+  if (!root) {
+    root = new octomap::OcTreeNode();
+    ++tree_size;
+    created_root = true;
+  }
+  // The returned node is the updated leaf or, when the update pruned it, its parent: both
+  // carry the leaf's new value.
+  const octomap::OcTreeNode* after = updateNodeRecurs(root, created_root, key, 0, log_odds, lazy);
+  return (isNodeOccupied(after) ? 2 : 1) != before ? 1 : 0;
+}
+
+KeyHashSet::KeyHashSet() : slots_(size_t{1} << 16, 0), shift_(64 - 16) {}
+
+void KeyHashSet::clear() {
+  keys_.clear();
+  if (++generation_ == (uint64_t{1} << 16)) {  // tag wrapped: really clear once
+    std::fill(slots_.begin(), slots_.end(), 0);
+    generation_ = 1;
+  }
+}
+
+bool KeyHashSet::insert(uint64_t packed) {
+  if ((keys_.size() + 1) * 2 > slots_.size()) grow();
+  const size_t mask = slots_.size() - 1;
+  const uint64_t tag = generation_ << 48;
+  for (size_t i = slot_of(packed);; i = (i + 1) & mask) {
+    const uint64_t s = slots_[i];
+    if ((s >> 48) != generation_) {
+      slots_[i] = tag | packed;
+      keys_.push_back(packed);
+      return true;
+    }
+    if ((s & 0xFFFFFFFFFFFFull) == packed) return false;
+  }
+}
+
+bool KeyHashSet::contains(uint64_t packed) const {
+  const size_t mask = slots_.size() - 1;
+  for (size_t i = slot_of(packed);; i = (i + 1) & mask) {
+    const uint64_t s = slots_[i];
+    if ((s >> 48) != generation_) return false;
+    if ((s & 0xFFFFFFFFFFFFull) == packed) return true;
+  }
+}
+
+void KeyHashSet::grow() {
+  slots_.assign(slots_.size() * 2, 0);
+  --shift_;
+  generation_ = 1;
+  const std::vector<uint64_t> keys = std::move(keys_);
+  keys_.clear();
+  for (uint64_t k : keys) insert(k);
+}
+
+}  // namespace detail
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::unique_ptr<GustOcTree> make_tree(const MapBuilderConfig& c) {
+  auto t = std::make_unique<GustOcTree>(c.resolution);
+  t->setProbHit(c.prob_hit);
+  t->setProbMiss(c.prob_miss);
+  t->setClampingThresMin(c.clamp_min);
+  t->setClampingThresMax(c.clamp_max);
+  t->setOccupancyThres(c.occupied_threshold);
+  return t;
+}
+
+bool pose_valid(const Eigen::Isometry3d& pose) {
+  if (!pose.matrix().allFinite()) return false;
+  const Eigen::Matrix3d r = pose.linear();
+  return (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-3 &&
+         r.determinant() > 0;
+}
+
+}  // namespace
+
+const char* to_string(DropReason r) {
+  switch (r) {
+    case DropReason::kNone: return "none";
+    case DropReason::kEmpty: return "empty";
+    case DropReason::kTooManyPoints: return "too_many_points";
+    case DropReason::kInvalidPose: return "invalid_pose";
+    case DropReason::kPoseOutOfBounds: return "pose_out_of_bounds";
+    case DropReason::kAbsurdRange: return "absurd_range";
+    case DropReason::kNoValidPoints: return "no_valid_points";
+    case DropReason::kMalformed: return "malformed";
+    case DropReason::kInternalError: return "internal_error";
+    case DropReason::kCount: break;
+  }
+  return "invalid";
+}
+
+std::string InsertSummary::brief() const {
+  char buf[320];
+  if (!accepted) {
+    std::snprintf(buf, sizeof(buf), "dropped (%s): %zu points, %zu non-finite", to_string(drop_reason),
+                  points_in, nan_dropped);
+  } else {
+    std::snprintf(buf, sizeof(buf),
+                  "accepted: %zu points in, %zu NaN, %zu out of range, %zu beyond max range, %zu rays "
+                  "after filter, %zu occupied + %zu free voxels updated, %zu changed; filter %.2f ms, "
+                  "update %.2f ms, prune %.2f ms",
+                  points_in, nan_dropped, out_of_range, beyond_max_range, points_after_filter,
+                  occupied_voxels, free_voxels, changed_voxels, filter_ms, update_ms, prune_ms);
+  }
+  return buf;
+}
+
+uint64_t MapCounters::dropped_total() const {
+  uint64_t n = 0;
+  for (uint64_t d : dropped) n += d;
+  return n;
+}
+
+// ---------------------------------------------------------------------------------------
+
+struct MapBuilder::Impl {
+  explicit Impl(const MapBuilderConfig& c) : config(c), tree(make_tree(c)) {
+    hits = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    far = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    const auto leaf = static_cast<float>(c.filter_leaf());
+    grid.setLeafSize(leaf, leaf, leaf);
+  }
+
+  InsertSummary insert(std::span<const Eigen::Vector3f> pts, const Eigen::Isometry3d& pose,
+                       TimeNs stamp);
+  // Points of `cloud` (or of the filtered copy) as a contiguous array.
+  const pcl::PointCloud<pcl::PointXYZ>& filter(const pcl::PointCloud<pcl::PointXYZ>::Ptr& in,
+                                               pcl::PointCloud<pcl::PointXYZ>& out);
+  InsertSummary drop(InsertSummary s, DropReason r) {
+    s.accepted = false;
+    s.drop_reason = r;
+    ++counters.dropped[static_cast<size_t>(r)];
+    counters.nan_points += s.nan_dropped;
+    return s;
+  }
+
+  MapBuilderConfig config;
+  std::unique_ptr<GustOcTree> tree;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr hits, far;
+  pcl::PointCloud<pcl::PointXYZ> hits_filtered, far_filtered;
+  pcl::VoxelGrid<pcl::PointXYZ> grid;
+  KeyHashSet occupied_set, free_set, far_end_set;
+  octomap::KeyRay ray;
+  MapCounters counters;
+  uint64_t revision = 0;
+  TimeNs latest_stamp = 0;
+  Eigen::Vector3d vehicle = Eigen::Vector3d::Zero();
+  bool have_prune_center = false;
+  Eigen::Vector3d prune_center = Eigen::Vector3d::Zero();
+};
+
+const pcl::PointCloud<pcl::PointXYZ>& MapBuilder::Impl::filter(
+    const pcl::PointCloud<pcl::PointXYZ>::Ptr& in, pcl::PointCloud<pcl::PointXYZ>& out) {
+  if (config.filter_leaf() <= 0 || in->empty()) return *in;
+  grid.setInputCloud(in);
+  grid.filter(out);
+  return out;
+}
+
+InsertSummary MapBuilder::Impl::insert(std::span<const Eigen::Vector3f> pts,
+                                       const Eigen::Isometry3d& pose, TimeNs stamp) {
+  const auto t0 = Clock::now();
+  InsertSummary s;
+  s.stamp = stamp;
+  s.points_in = pts.size();
+  if (pts.empty()) return drop(s, DropReason::kEmpty);
+  if (pts.size() > static_cast<size_t>(config.max_points)) return drop(s, DropReason::kTooManyPoints);
+  if (!pose_valid(pose)) return drop(s, DropReason::kInvalidPose);
+  const Eigen::Vector3d origin = pose.translation();
+  // The whole clearing sphere must lie inside the octree's key range.
+  const double reach = kKeyCenter * config.resolution - config.max_range - 2 * config.resolution;
+  if ((origin.array().abs() >= reach).any()) return drop(s, DropReason::kPoseOutOfBounds);
+
+  // 1-3: validate, range filter (sensor frame), transform to world.
+  hits->clear();
+  far->clear();
+  hits->reserve(pts.size());
+  const float min_r2 = static_cast<float>(config.min_range * config.min_range);
+  const float max_r2 = static_cast<float>(config.max_range * config.max_range);
+  const float absurd_r2 = static_cast<float>(config.absurd_range * config.absurd_range);
+  const Eigen::Matrix3f rot = pose.linear().cast<float>();
+  const Eigen::Vector3f org = origin.cast<float>();
+  const auto clear_len = static_cast<float>(config.max_clearing_range);
+  for (const Eigen::Vector3f& p : pts) {
+    if (!p.allFinite()) {
+      ++s.nan_dropped;
+      continue;
+    }
+    const float r2 = p.squaredNorm();
+    if (r2 > absurd_r2) return drop(s, DropReason::kAbsurdRange);
+    if (r2 < min_r2) {
+      ++s.out_of_range;
+      continue;
+    }
+    if (r2 <= max_r2) {
+      const Eigen::Vector3f w = rot * p + org;
+      hits->push_back(pcl::PointXYZ(w.x(), w.y(), w.z()));
+    } else {
+      ++s.beyond_max_range;
+      const Eigen::Vector3f w = rot * (p * (clear_len / std::sqrt(r2))) + org;
+      far->push_back(pcl::PointXYZ(w.x(), w.y(), w.z()));
+    }
+  }
+  if (hits->empty() && far->empty()) return drop(s, DropReason::kNoValidPoints);
+  const auto& hit_pts = filter(hits, hits_filtered);
+  const auto& far_pts = filter(far, far_filtered);
+  s.points_after_filter = hit_pts.size() + far_pts.size();
+  const auto t1 = Clock::now();
+  s.filter_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+
+  // 4: discretised ray casting into key sets.
+  occupied_set.clear();
+  free_set.clear();
+  far_end_set.clear();
+  const octomap::point3d o(org.x(), org.y(), org.z());
+  const bool crop = config.prune_outside_window;
+  const KeyBox window = window_key_box(origin, config.window_half_extent, config.resolution);
+  for (const pcl::PointXYZ& q : hit_pts.points) {
+    const octomap::point3d e(q.x, q.y, q.z);
+    octomap::OcTreeKey key;
+    if (!tree->coordToKeyChecked(e, key)) {
+      ++s.out_of_range;
+      continue;
+    }
+    if (!occupied_set.insert(detail::pack(key))) continue;  // one ray per endpoint voxel
+    if (tree->computeRayKeys(o, e, ray))
+      for (const octomap::OcTreeKey& k : ray) free_set.insert(detail::pack(k));
+  }
+  for (const pcl::PointXYZ& q : far_pts.points) {
+    const octomap::point3d e(q.x, q.y, q.z);
+    octomap::OcTreeKey key;
+    if (!tree->coordToKeyChecked(e, key) || !far_end_set.insert(detail::pack(key))) continue;
+    if (tree->computeRayKeys(o, e, ray))
+      for (const octomap::OcTreeKey& k : ray) free_set.insert(detail::pack(k));
+  }
+  counters.out_of_range_points += s.out_of_range;
+
+  // Each voxel once: misses first, then hits; occupied beats free within a scan.
+  const auto miss = static_cast<float>(tree->getProbMissLog());
+  const auto hit = static_cast<float>(tree->getProbHitLog());
+  for (uint64_t packed : free_set.keys()) {
+    if (occupied_set.contains(packed)) continue;
+    const octomap::OcTreeKey k = detail::unpack(packed);
+    if (crop && !window.contains(detail::to_key3(k))) continue;
+    ++s.free_voxels;
+    if (tree->update_key(k, miss, false) > 0) ++s.changed_voxels;
+  }
+  for (uint64_t packed : occupied_set.keys()) {
+    const octomap::OcTreeKey k = detail::unpack(packed);
+    if (crop && !window.contains(detail::to_key3(k))) continue;
+    ++s.occupied_voxels;
+    if (tree->update_key(k, hit, false) > 0) ++s.changed_voxels;
+  }
+  const auto t2 = Clock::now();
+  s.update_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+
+  // 5: crop to the window once the vehicle moved prune_margin since the last crop.
+  vehicle = origin;
+  bool removed = false;
+  if (crop && (!have_prune_center ||
+               (origin - prune_center).cwiseAbs().maxCoeff() >= config.prune_margin)) {
+    tree = detail::crop_tree(*tree, window, &removed);
+    prune_center = origin;
+    have_prune_center = true;
+    s.pruned = true;
+    s.prune_ms = ms_since(t2);
+  }
+  if (s.changed_voxels > 0 || removed) ++revision;
+  if (stamp > latest_stamp) latest_stamp = stamp;
+  s.accepted = true;
+  ++counters.accepted;
+  counters.nan_points += s.nan_dropped;
+  s.total_ms = ms_since(t0);
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------
+
+MapBuilder::MapBuilder(const MapBuilderConfig& config) {
+  if (const auto bad = config.validate())
+    throw std::invalid_argument("MapBuilderConfig: key '" + bad->key + "': " + bad->message);
+  impl_ = std::make_unique<Impl>(config);
+}
+MapBuilder::~MapBuilder() = default;
+MapBuilder::MapBuilder(MapBuilder&&) noexcept = default;
+MapBuilder& MapBuilder::operator=(MapBuilder&&) noexcept = default;
+
+InsertSummary MapBuilder::insert(std::span<const Eigen::Vector3f> points_sensor,
+                                 const Eigen::Isometry3d& sensor_pose, TimeNs stamp) noexcept {
+  try {
+    return impl_->insert(points_sensor, sensor_pose, stamp);
+  } catch (...) {
+    InsertSummary s;
+    s.stamp = stamp;
+    s.points_in = points_sensor.size();
+    try {
+      return impl_->drop(s, DropReason::kInternalError);
+    } catch (...) {
+      return s;
+    }
+  }
+}
+
+void MapBuilder::count_drop(DropReason reason) {
+  if (reason == DropReason::kNone || reason == DropReason::kCount) reason = DropReason::kMalformed;
+  ++impl_->counters.dropped[static_cast<size_t>(reason)];
+}
+
+MapSnapshot MapBuilder::serialize_window(const Eigen::Vector3d& center) const {
+  MapSnapshot snap;
+  const double res = impl_->config.resolution;
+  const KeyBox box = window_key_box(center, impl_->config.window_half_extent, res);
+  snap.resolution = res;
+  snap.min_bound = box.min_corner(res);
+  snap.max_bound = box.max_corner(res);
+  snap.center = center;
+  snap.revision = impl_->revision;
+  snap.stamp = impl_->latest_stamp;
+  snap.node_count = detail::encode_window(*impl_->tree, box, &snap.octomap_binary);
+  return snap;
+}
+
+VoxelState MapBuilder::state(const Eigen::Vector3d& p) const {
+  octomap::OcTreeKey key;
+  if (!impl_->tree->coordToKeyChecked(p.x(), p.y(), p.z(), key)) return VoxelState::kUnknown;
+  const octomap::OcTreeNode* n = impl_->tree->search(key);
+  if (!n) return VoxelState::kUnknown;
+  return impl_->tree->isNodeOccupied(n) ? VoxelState::kOccupied : VoxelState::kFree;
+}
+
+const octomap::OcTree& MapBuilder::tree() const { return *impl_->tree; }
+uint64_t MapBuilder::revision() const { return impl_->revision; }
+TimeNs MapBuilder::latest_stamp() const { return impl_->latest_stamp; }
+Eigen::Vector3d MapBuilder::vehicle_position() const { return impl_->vehicle; }
+const MapCounters& MapBuilder::counters() const { return impl_->counters; }
+const MapBuilderConfig& MapBuilder::config() const { return impl_->config; }
+
+void MapBuilder::clear() {
+  impl_->tree = make_tree(impl_->config);
+  impl_->counters = {};
+  impl_->have_prune_center = false;
+  ++impl_->revision;
+}
+
+}  // namespace gust::mapping

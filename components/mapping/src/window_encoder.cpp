@@ -1,0 +1,179 @@
+#include <cstring>
+
+#include "gust_octree.hpp"
+
+namespace gust::mapping::detail {
+
+namespace {
+
+// Pre-order writer. A node's 2 bytes are reserved before its children are written; a
+// subtree that turns out uniform (8 equal leaves) is rolled back and reported as a leaf,
+// which is what OcTree::toMaxLikelihood() + prune() + writeBinary would produce.
+class Encoder {
+ public:
+  Encoder(const octomap::OcTree& t, const KeyBox& box, std::vector<uint8_t>* data)
+      : t_(t), box_(box), data_(data) {}
+
+  // Returns the 2-bit code of the node as its parent sees it. `n` is null inside a coarse
+  // source leaf being split at the box boundary; `leaf_code` is that leaf's code then.
+  uint8_t node(const octomap::OcTreeNode* n, int depth, const Key3& base, uint8_t leaf_code,
+               bool is_root) {
+    const int32_t size = int32_t{1} << (kTreeDepth - depth);
+    const Overlap ov = classify(base, size, box_);
+    if (ov == Overlap::kOutside) return kCodeUnknown;
+    const bool real_inner = n && t_.nodeHasChildren(n);
+    if (n && !real_inner) leaf_code = t_.isNodeOccupied(n) ? kCodeOccupied : kCodeFree;
+    if (!real_inner && (ov == Overlap::kInside || depth == kTreeDepth) && !is_root)
+      return leaf_code;
+
+    const size_t at = data_->size();
+    const size_t nodes_before = nodes_;
+    data_->push_back(0);
+    data_->push_back(0);
+    const int32_t child_size = size / 2;
+    uint8_t codes[8];
+    for (unsigned i = 0; i < 8; ++i) {
+      const Key3 cb = child_base(base, child_size, i);
+      if (real_inner) {
+        codes[i] = t_.nodeChildExists(n, i)
+                       ? node(t_.getNodeChild(n, i), depth + 1, cb, kCodeUnknown, false)
+                       : static_cast<uint8_t>(kCodeUnknown);
+      } else {
+        codes[i] = node(nullptr, depth + 1, cb, leaf_code, false);
+      }
+    }
+    bool uniform = codes[0] == kCodeFree || codes[0] == kCodeOccupied;
+    bool any = false;
+    for (unsigned i = 0; i < 8; ++i) {
+      uniform = uniform && codes[i] == codes[0];
+      any = any || codes[i] != kCodeUnknown;
+    }
+    if (!is_root && (uniform || !any)) {
+      data_->resize(at);
+      nodes_ = nodes_before;
+      return uniform ? codes[0] : static_cast<uint8_t>(kCodeUnknown);
+    }
+    uint8_t b0 = 0, b1 = 0;
+    for (unsigned i = 0; i < 8; ++i) {
+      if (codes[i] != kCodeUnknown) ++nodes_;
+      if (i < 4)
+        b0 = static_cast<uint8_t>(b0 | (codes[i] << (2 * i)));
+      else
+        b1 = static_cast<uint8_t>(b1 | (codes[i] << (2 * (i - 4))));
+    }
+    (*data_)[at] = b0;
+    (*data_)[at + 1] = b1;
+    return kCodeInner;
+  }
+  size_t nodes() const { return nodes_; }
+
+ private:
+  const octomap::OcTree& t_;
+  const KeyBox& box_;
+  std::vector<uint8_t>* data_;
+  size_t nodes_ = 0;
+};
+
+}  // namespace
+
+size_t encode_window(const octomap::OcTree& src, const KeyBox& box, std::vector<uint8_t>* out) {
+  std::vector<uint8_t> data;
+  data.reserve(1 << 16);
+  size_t count = 0;
+  if (const octomap::OcTreeNode* root = src.getRoot()) {
+    Encoder enc(src, box, &data);
+    enc.node(root, 0, {0, 0, 0}, kCodeUnknown, true);
+    if (data.size() >= 2 && (data[0] | data[1]) != 0) {
+      count = enc.nodes() + 1;  // + the root
+    } else {
+      data.clear();  // nothing inside the window: an empty tree
+    }
+  }
+  const std::string header = binary_header(count, src.getResolution());
+  out->resize(header.size() + data.size());
+  std::memcpy(out->data(), header.data(), header.size());
+  if (!data.empty()) std::memcpy(out->data() + header.size(), data.data(), data.size());
+  return count;
+}
+
+namespace {
+
+void deep_copy(const GustOcTree& src, const octomap::OcTreeNode* sn, GustOcTree& dst,
+               octomap::OcTreeNode* dn) {
+  if (!src.nodeHasChildren(sn)) return;
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!src.nodeChildExists(sn, i)) continue;
+    const octomap::OcTreeNode* sc = src.getNodeChild(sn, i);
+    octomap::OcTreeNode* dc = dst.createNodeChild(dn, i);
+    dc->copyData(*sc);
+    deep_copy(src, sc, dst, dc);
+  }
+}
+
+// Whether some leaf below sn (a partially overlapping inner node) overlaps the box.
+bool has_overlap(const GustOcTree& src, const octomap::OcTreeNode* sn, int depth, const Key3& base,
+                 const KeyBox& box) {
+  const int32_t child_size = int32_t{1} << (kTreeDepth - depth - 1);
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!src.nodeChildExists(sn, i)) continue;
+    const octomap::OcTreeNode* sc = src.getNodeChild(sn, i);
+    const Key3 cb = child_base(base, child_size, i);
+    const Overlap ov = classify(cb, child_size, box);
+    if (ov == Overlap::kOutside) continue;
+    if (ov == Overlap::kInside || !src.nodeHasChildren(sc)) return true;
+    if (has_overlap(src, sc, depth + 1, cb, box)) return true;
+  }
+  return false;
+}
+
+// Copies sn's children that overlap the box into dn. Children are created only when they
+// will hold something, so no empty inner node (OctoMap would read it as a leaf) remains.
+void copy_overlap(const GustOcTree& src, const octomap::OcTreeNode* sn, int depth, const Key3& base,
+                  GustOcTree& dst, octomap::OcTreeNode* dn, const KeyBox& box, bool* dropped) {
+  const int32_t child_size = int32_t{1} << (kTreeDepth - depth - 1);
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!src.nodeChildExists(sn, i)) continue;
+    const octomap::OcTreeNode* sc = src.getNodeChild(sn, i);
+    const Key3 cb = child_base(base, child_size, i);
+    const Overlap ov = classify(cb, child_size, box);
+    const bool whole = ov == Overlap::kInside || !src.nodeHasChildren(sc);
+    if (ov == Overlap::kOutside || (!whole && !has_overlap(src, sc, depth + 1, cb, box))) {
+      *dropped = true;
+      continue;
+    }
+    octomap::OcTreeNode* dc = dst.createNodeChild(dn, i);
+    dc->copyData(*sc);
+    if (whole) {
+      deep_copy(src, sc, dst, dc);
+    } else {
+      copy_overlap(src, sc, depth + 1, cb, dst, dc, box, dropped);
+      dc->setLogOdds(dc->getMaxChildLogOdds());  // inner value = max of what is left
+    }
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<GustOcTree> crop_tree(const GustOcTree& src, const KeyBox& box, bool* dropped) {
+  auto dst = std::make_unique<GustOcTree>(src.getResolution());
+  dst->setProbHit(src.getProbHit());
+  dst->setProbMiss(src.getProbMiss());
+  dst->setClampingThresMin(src.getClampingThresMin());
+  dst->setClampingThresMax(src.getClampingThresMax());
+  dst->setOccupancyThres(src.getOccupancyThres());
+  *dropped = false;
+  const octomap::OcTreeNode* sroot = src.getRoot();
+  if (!sroot) return dst;
+  if (!src.nodeHasChildren(sroot) || !has_overlap(src, sroot, 0, {0, 0, 0}, box)) {
+    *dropped = src.nodeHasChildren(sroot);
+    dst->clear();  // nothing overlaps: an empty tree has no root
+    return dst;
+  }
+  octomap::OcTreeNode* droot = dst->ensure_root();
+  droot->copyData(*sroot);
+  copy_overlap(src, sroot, 0, {0, 0, 0}, *dst, droot, box, dropped);
+  droot->setLogOdds(droot->getMaxChildLogOdds());
+  return dst;
+}
+
+}  // namespace gust::mapping::detail
