@@ -10,9 +10,11 @@ KeyBox window_key_box(const Eigen::Vector3d& center, const Eigen::Vector3d& half
   const double inv = 1.0 / resolution;
   KeyBox box;
   for (int a = 0; a < 3; ++a) {
-    // Outward-snapped so the box covers [c - h, c + h] exactly when that is aligned.
-    box.lo[a] = static_cast<int32_t>(std::floor((center[a] - half_extent[a]) * inv)) + kKeyCenter;
-    box.hi[a] = static_cast<int32_t>(std::ceil((center[a] + half_extent[a]) * inv)) - 1 + kKeyCenter;
+    // Outward-snapped so the box covers [c - h, c + h]; the 1e-9 voxel tolerance keeps an
+    // aligned face (e.g. -6.7 m, which is -67.00000000000001 voxels) from adding a layer.
+    constexpr double kTol = 1e-9;
+    box.lo[a] = static_cast<int32_t>(std::floor((center[a] - half_extent[a]) * inv + kTol)) + kKeyCenter;
+    box.hi[a] = static_cast<int32_t>(std::ceil((center[a] + half_extent[a]) * inv - kTol)) - 1 + kKeyCenter;
     if (box.hi[a] < box.lo[a]) box.hi[a] = box.lo[a];
   }
   return box;

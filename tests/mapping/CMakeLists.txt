@@ -1,0 +1,8 @@
+add_executable(gust_mapping_tests
+  config_test.cpp
+  builder_test.cpp
+  view_test.cpp
+)
+target_link_libraries(gust_mapping_tests PRIVATE gust_mapping_lib gust_occupancy_view GTest::gtest_main
+  gust_warnings)
+gtest_discover_tests(gust_mapping_tests)
