@@ -6,7 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
 option(GUST_WERROR "Treat compiler warnings in project code as errors (CI sets this)" OFF)
@@ -57,7 +57,9 @@ if(GUST_WITH_DDS)
 endif()
 
 # Each component folder holds its algorithm library and its thin component class.
-set(GUST_COMPONENTS core msgs sim mapping force_estimator frontend corridor nmpc)
+set(GUST_ALL_COMPONENTS core msgs sim mapping force_estimator frontend corridor nmpc)
+set(GUST_COMPONENTS ${GUST_ALL_COMPONENTS} CACHE STRING
+  "Component folders to build (all by default; a subset speeds up work on one part)")
 foreach(c IN LISTS GUST_COMPONENTS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/${c}/CMakeLists.txt)
     add_subdirectory(components/${c})

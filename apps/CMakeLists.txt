@@ -1,1 +1,9 @@
+# One main() per process: parse the CLI, load config, build the component on a DdsBus,
+# spin. Every app answers --help and --version.
+function(gust_app name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE gust_dds gust_msgs gust_warnings)
+  install(TARGETS ${name} RUNTIME DESTINATION bin)
+endfunction()
 
+gust_app(gust_topic gust_topic.cpp)

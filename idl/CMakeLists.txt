@@ -1,1 +1,27 @@
-# fastddsgen-generated message library (filled by the foundation work)
+# DDS types: C++ generated from the IDL at build time with fastddsgen. The generated
+# code is a library of its own, compiled without the project's warning flags.
+set(GUST_IDL_FILES common sensors estimation map planning control sim)
+set(GUST_IDL_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated)
+file(MAKE_DIRECTORY ${GUST_IDL_OUT})  # fastddsgen fails if -d does not exist
+
+set(idl_inputs "")
+set(idl_sources "")
+foreach(name IN LISTS GUST_IDL_FILES)
+  list(APPEND idl_inputs ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)
+  foreach(suffix .cxx PubSubTypes.cxx TypeObject.cxx)
+    list(APPEND idl_sources ${GUST_IDL_OUT}/${name}${suffix})
+  endforeach()
+endforeach()
+
+add_custom_command(
+  OUTPUT ${idl_sources}
+  COMMAND ${FASTDDSGEN} -typeobject -cs -replace -d ${GUST_IDL_OUT} -I ${CMAKE_CURRENT_SOURCE_DIR}
+          ${idl_inputs}
+  DEPENDS ${idl_inputs}
+  WORKING_DIRECTORY ${GUST_IDL_OUT}
+  COMMENT "fastddsgen: generating C++ for the Gust IDL types"
+  VERBATIM)
+
+add_library(gust_idl ${idl_sources})
+target_include_directories(gust_idl SYSTEM PUBLIC ${GUST_IDL_OUT})
+target_link_libraries(gust_idl PUBLIC fastcdr fastrtps)

@@ -1,0 +1,75 @@
+// DdsBus: the Bus on Fast DDS 2.9, for real processes.
+//
+// One DomainParticipant per bus, created from an XML profile when one is given
+// (`profile_file`, else the file named by FASTRTPS_DEFAULT_PROFILES_FILE; Fast DDS
+// only reads XML when profiles are loaded explicitly, which this class does). Profile
+// names used when present: participant "gust_participant", writer "gust_writer",
+// reader "gust_reader" (transports, segment sizes, reliability timings); the QoS class
+// of each topic then sets reliability, durability and history on top.
+// Topic names are put under the vehicle namespace ("uav1/imu").
+// Listener threads only move samples into a queue; spin() is the executor: it runs
+// every handler and timer, in order, on the calling thread. now() is the wall clock
+// (system_clock, ns since the Unix epoch), so stamps are comparable across hosts.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "gust/core/bus.hpp"
+
+namespace gust {
+
+struct DdsBusOptions {
+  int domain_id = 0;                 // DDS domain, [0, 232]
+  std::string vehicle = "uav1";      // topic namespace
+  std::string profile_file;          // XML profiles file; "" -> FASTRTPS_DEFAULT_PROFILES_FILE
+  std::string participant_name = "gust";
+};
+
+struct DiscoveredTopic {
+  std::string name;
+  std::string type;
+  int writers = 0;
+  int readers = 0;
+};
+
+class DdsBus final : public Bus {
+ public:
+  // Throws std::runtime_error naming the problem (bad profile file, domain id,
+  // participant creation failed).
+  explicit DdsBus(const DdsBusOptions& options);
+  ~DdsBus() override;
+
+  void timer(TimeNs period, std::function<void()> handler) override;
+  TimeNs now() const override;
+  std::unique_ptr<ErasedPublisher> advertise_untyped(const TopicSpec& spec) override;
+  void subscribe_untyped(const TopicSpec& spec, ErasedHandler handler) override;
+
+  // Executor: runs handlers and timers until stop() is called or *external_stop
+  // becomes true (checked at least every 50 ms; a signal handler may set it).
+  void spin(const std::atomic<bool>* external_stop = nullptr);
+  // Runs what is ready, waiting at most max_wait for something; returns items run.
+  int spin_once(TimeNs max_wait);
+  void stop();
+
+  // Topics seen on the domain through discovery (remote and local endpoints).
+  std::vector<DiscoveredTopic> discovered_topics() const;
+  const DdsBusOptions& options() const { return options_; }
+
+  struct Impl;
+
+ private:
+  DdsBusOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Wall-clock now in ns, as DdsBus::now().
+TimeNs wall_clock_ns();
+
+}  // namespace gust

@@ -1,0 +1,96 @@
+// LockstepBus: runs any set of components inside one process on simulated time.
+//
+// Every publish and every timer tick is an event in one queue; run_until() pops them in
+// order, sets now() to the event time and calls the handler. Ties have a fixed order
+// (deliveries by publish order, then timers by registration order), so the same
+// components with the same inputs and seeds produce bit-identical outputs on every
+// run, as fast as the CPU allows. Delivery is lossless; a per-topic latency delays delivery (to model
+// transport or sensor latency); kLatched topics replay their last sample to a late
+// subscriber, like DDS transient-local.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <queue>
+#include <string>
+#include <vector>
+
+#include "gust/core/bus.hpp"
+
+namespace gust {
+
+class LockstepBus final : public Bus {
+ public:
+  explicit LockstepBus(std::string vehicle = "uav1", TimeNs start_time = 0);
+  ~LockstepBus() override;
+
+  void timer(TimeNs period, std::function<void()> handler) override;
+  TimeNs now() const override { return now_; }
+  std::unique_ptr<ErasedPublisher> advertise_untyped(const TopicSpec& spec) override;
+  void subscribe_untyped(const TopicSpec& spec, ErasedHandler handler) override;
+
+  // Delivery latency for a topic (resolved or relative name), default 0.
+  void set_latency(const std::string& topic, TimeNs latency);
+
+  // Process every event with time <= t (or until stop()), then set now() to t.
+  // Returns the number of events processed.
+  uint64_t run_until(TimeNs t);
+  uint64_t run_for(TimeNs dt) { return run_until(now_ + dt); }
+  // Called from a handler: run_until returns after the current event.
+  void stop() { stop_requested_ = true; }
+  bool stopped() const { return stop_requested_; }
+
+  uint64_t events_processed() const { return events_processed_; }
+  uint64_t published(const std::string& topic) const;
+
+ private:
+  struct Subscription {
+    const MessageType* type;
+    ErasedHandler handler;
+  };
+  struct Topic {
+    const MessageType* type = nullptr;
+    std::vector<Subscription> subs;
+    TimeNs latency = 0;
+    bool latched = false;
+    std::shared_ptr<void> last;  // latched sample
+    uint64_t published = 0;
+  };
+  struct Timer {
+    TimeNs period;
+    std::function<void()> handler;
+  };
+  struct Event {
+    TimeNs time;
+    uint64_t seq;
+    // Either a timer index or a delivery to one subscriber.
+    int timer = -1;
+    Topic* topic = nullptr;
+    size_t sub = 0;
+    std::shared_ptr<void> msg;
+    // Order: time; at equal times deliveries (in publish order) before timer ticks (in
+    // timer registration order), as DdsBus runs its queue before its timers.
+    bool operator>(const Event& o) const {
+      if (time != o.time) return time > o.time;
+      if ((timer >= 0) != (o.timer >= 0)) return timer >= 0;
+      return timer >= 0 ? timer > o.timer : seq > o.seq;
+    }
+  };
+  class LockstepPublisher;
+
+  Topic& topic(const std::string& resolved_name);
+  Topic& typed_topic(const TopicSpec& spec);
+  void push(Event e);
+  void publish(Topic& t, const void* msg);
+
+  TimeNs now_;
+  uint64_t next_seq_ = 0;
+  uint64_t events_processed_ = 0;
+  bool stop_requested_ = false;
+  std::map<std::string, std::unique_ptr<Topic>> topics_;
+  std::vector<Timer> timers_;
+  std::priority_queue<Event, std::vector<Event>, std::greater<Event>> queue_;
+};
+
+}  // namespace gust

@@ -1,0 +1,64 @@
+#include "gust/core/app.hpp"
+
+#include <csignal>
+#include <iostream>
+
+#include "gust/core/config.hpp"
+#include "gust/core/log.hpp"
+
+namespace gust {
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+}  // namespace
+
+const char* version_string() { return GUST_VERSION_STRING; }
+
+void add_common_options(CLI::App& app, AppOptions* o, bool with_config) {
+  if (with_config)
+    app.add_option("--config", o->config, "component configuration (YAML)")->check(CLI::ExistingFile);
+  app.add_option("--vehicle", o->vehicle, "vehicle namespace of every topic")->capture_default_str();
+  app.add_option("--domain", o->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  app.add_option("--dds-profile", o->dds_profile,
+                 "Fast DDS XML profiles file (default: $FASTRTPS_DEFAULT_PROFILES_FILE)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--log-level", o->log_level, "trace, debug, info, warn, error, critical, off")
+      ->capture_default_str();
+  app.set_version_flag("--version", std::string(app.get_name()) + " " + version_string());
+}
+
+DdsBusOptions make_dds_options(const AppOptions& o, const std::string& participant_name) {
+  DdsBusOptions d;
+  d.domain_id = o.domain;
+  d.vehicle = o.vehicle;
+  d.profile_file = o.dds_profile;
+  d.participant_name = participant_name + "@" + o.vehicle;
+  return d;
+}
+
+const std::atomic<bool>& install_stop_signals() {
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  return g_stop;
+}
+
+int run_main(const std::string& process_name, const AppOptions& options, const std::function<int()>& body) {
+  try {
+    setup_logging(process_name, options.log_level);
+  } catch (const std::exception& e) {
+    std::cerr << process_name << ": " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    return body();
+  } catch (const ConfigError& e) {
+    spdlog::critical("configuration error: {}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+}
+
+}  // namespace gust

@@ -1,0 +1,303 @@
+#include "gust/core/dds_bus.hpp"
+
+#include <chrono>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fstream>
+#include <stdexcept>
+
+namespace gust {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+TimeNs wall_clock_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+namespace {
+
+TimeNs steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// Reliability, durability and history of each class. Memory mode allows samples
+// larger than the preallocated size (clouds and maps are unbounded sequences).
+template <class Qos>
+void apply_class(QosClass c, Qos* q) {
+  switch (c) {
+    case QosClass::kSensor:
+      q->reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
+      q->durability().kind = dds::VOLATILE_DURABILITY_QOS;
+      q->history().kind = dds::KEEP_LAST_HISTORY_QOS;
+      q->history().depth = 10;
+      break;
+    case QosClass::kLatched:
+      q->reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+      q->durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      q->history().kind = dds::KEEP_LAST_HISTORY_QOS;
+      q->history().depth = 1;
+      break;
+    case QosClass::kCommand:
+      q->reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+      q->durability().kind = dds::VOLATILE_DURABILITY_QOS;
+      q->history().kind = dds::KEEP_LAST_HISTORY_QOS;
+      q->history().depth = 10;
+      break;
+  }
+  q->endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+}
+
+}  // namespace
+
+struct DdsBus::Impl : public dds::DomainParticipantListener {
+  struct Reader : public dds::DataReaderListener {
+    Impl* impl = nullptr;
+    const MessageType* type = nullptr;
+    ErasedHandler handler;
+    dds::DataReader* reader = nullptr;
+
+    void on_data_available(dds::DataReader* r) override {
+      dds::SampleInfo info;
+      for (;;) {
+        ErasedMessage m = make_erased(*type);
+        if (r->take_next_sample(m.get(), &info) != ReturnCode_t::RETCODE_OK) break;
+        if (!info.valid_data) continue;
+        std::shared_ptr<void> sample(m.release(), ErasedDeleter{type});
+        impl->enqueue([this, sample] { handler(sample.get()); });
+      }
+    }
+  };
+
+  class Writer final : public ErasedPublisher {
+   public:
+    explicit Writer(dds::DataWriter* w) : writer_(w) {}
+    void publish(const void* msg) override { writer_->write(const_cast<void*>(msg)); }
+    int matched() const override {
+      dds::PublicationMatchedStatus s;
+      writer_->get_publication_matched_status(s);
+      return s.current_count;
+    }
+
+   private:
+    dds::DataWriter* writer_;
+  };
+
+  struct TimerEntry {
+    TimeNs next_due;
+    TimeNs period;
+    std::function<void()> handler;
+  };
+
+  dds::DomainParticipant* participant = nullptr;
+  dds::Publisher* publisher = nullptr;
+  dds::Subscriber* subscriber = nullptr;
+  std::map<std::string, dds::Topic*> topics;
+  std::map<std::string, dds::TypeSupport> types;
+  std::vector<std::unique_ptr<Reader>> readers;
+  std::vector<TimerEntry> timers;
+  dds::DataWriterQos writer_base;
+  dds::DataReaderQos reader_base;
+
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::deque<std::function<void()>> queue;
+  std::atomic<bool> stop_requested{false};
+
+  mutable std::mutex discovery_mutex;
+  std::map<std::string, DiscoveredTopic> discovered;
+
+  void enqueue(std::function<void()> f) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      queue.push_back(std::move(f));
+    }
+    cv.notify_one();
+  }
+
+  void note(const std::string& topic, const std::string& type, int dw, int dr) {
+    std::lock_guard<std::mutex> lock(discovery_mutex);
+    DiscoveredTopic& d = discovered[topic];
+    d.name = topic;
+    d.type = type;
+    d.writers = std::max(0, d.writers + dw);
+    d.readers = std::max(0, d.readers + dr);
+  }
+
+  void on_publisher_discovery(dds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+    const int d = info.status == S::DISCOVERED_WRITER ? 1 : info.status == S::REMOVED_WRITER ? -1 : 0;
+    note(info.info.topicName().to_string(), info.info.typeName().to_string(), d, 0);
+  }
+  void on_subscriber_discovery(dds::DomainParticipant*,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERY_STATUS;
+    const int d = info.status == S::DISCOVERED_READER ? 1 : info.status == S::REMOVED_READER ? -1 : 0;
+    note(info.info.topicName().to_string(), info.info.typeName().to_string(), 0, d);
+  }
+
+  dds::Topic* topic_for(const TopicSpec& spec) {
+    const std::string tname = spec.type->name;
+    if (!types.count(tname)) {
+      dds::TypeSupport ts(spec.type->make_dds_type());
+      if (ts.register_type(participant) != ReturnCode_t::RETCODE_OK)
+        throw std::runtime_error("DdsBus: cannot register type " + tname);
+      types.emplace(tname, ts);
+    }
+    auto it = topics.find(spec.name);
+    if (it != topics.end()) {
+      if (it->second->get_type_name() != tname)
+        throw std::logic_error("DdsBus: topic '" + spec.name + "' used with type " + tname +
+                               " but it carries " + it->second->get_type_name());
+      return it->second;
+    }
+    dds::Topic* t = participant->create_topic(spec.name, tname, dds::TOPIC_QOS_DEFAULT);
+    if (!t) throw std::runtime_error("DdsBus: cannot create topic '" + spec.name + "'");
+    topics.emplace(spec.name, t);
+    return t;
+  }
+};
+
+DdsBus::DdsBus(const DdsBusOptions& options)
+    : Bus(options.vehicle), options_(options), impl_(std::make_unique<Impl>()) {
+  if (options.domain_id < 0 || options.domain_id > 232)
+    throw std::runtime_error("DDS domain id " + std::to_string(options.domain_id) +
+                             " is out of range: allowed 0..232");
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  if (!options.profile_file.empty()) {
+    if (!std::ifstream(options.profile_file))
+      throw std::runtime_error("DDS profile file '" + options.profile_file + "' cannot be opened");
+    if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("DDS profile file '" + options.profile_file +
+                               "' is not a valid Fast DDS XML profiles file");
+  } else {
+    // Reads FASTRTPS_DEFAULT_PROFILES_FILE (and DEFAULT_FASTRTPS_PROFILES.xml) if set.
+    if (factory->load_profiles() != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("DDS profiles from FASTRTPS_DEFAULT_PROFILES_FILE could not be loaded");
+  }
+  dds::DomainParticipantQos pq;
+  if (factory->get_participant_qos_from_profile("gust_participant", pq) != ReturnCode_t::RETCODE_OK)
+    factory->get_default_participant_qos(pq);
+  pq.name(options.participant_name);
+  impl_->participant = factory->create_participant(options.domain_id, pq, impl_.get(),
+                                                   dds::StatusMask::none());
+  if (!impl_->participant)
+    throw std::runtime_error("DDS participant creation failed on domain " +
+                             std::to_string(options.domain_id) + " (see Fast DDS log above)");
+  impl_->publisher = impl_->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  impl_->subscriber = impl_->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (!impl_->publisher || !impl_->subscriber)
+    throw std::runtime_error("DDS publisher/subscriber creation failed");
+  if (impl_->publisher->get_datawriter_qos_from_profile("gust_writer", impl_->writer_base) !=
+      ReturnCode_t::RETCODE_OK)
+    impl_->writer_base = dds::DATAWRITER_QOS_DEFAULT;
+  if (impl_->subscriber->get_datareader_qos_from_profile("gust_reader", impl_->reader_base) !=
+      ReturnCode_t::RETCODE_OK)
+    impl_->reader_base = dds::DATAREADER_QOS_DEFAULT;
+}
+
+DdsBus::~DdsBus() {
+  if (impl_->participant) {
+    // Readers go first so no listener runs while the rest is torn down.
+    impl_->participant->set_listener(nullptr);
+    impl_->participant->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
+  }
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->queue.clear();
+}
+
+TimeNs DdsBus::now() const { return wall_clock_ns(); }
+
+void DdsBus::timer(TimeNs period, std::function<void()> handler) {
+  if (period <= 0) throw std::invalid_argument("DdsBus::timer: period must be > 0");
+  impl_->timers.push_back(Impl::TimerEntry{steady_ns() + period, period, std::move(handler)});
+}
+
+std::unique_ptr<ErasedPublisher> DdsBus::advertise_untyped(const TopicSpec& spec) {
+  dds::Topic* t = impl_->topic_for(spec);
+  dds::DataWriterQos q = impl_->writer_base;
+  apply_class(spec.qos, &q);
+  dds::DataWriter* w = impl_->publisher->create_datawriter(t, q);
+  if (!w) throw std::runtime_error("DdsBus: cannot create writer on '" + spec.name + "'");
+  return std::make_unique<Impl::Writer>(w);
+}
+
+void DdsBus::subscribe_untyped(const TopicSpec& spec, ErasedHandler handler) {
+  dds::Topic* t = impl_->topic_for(spec);
+  auto r = std::make_unique<Impl::Reader>();
+  r->impl = impl_.get();
+  r->type = spec.type;
+  r->handler = std::move(handler);
+  dds::DataReaderQos q = impl_->reader_base;
+  apply_class(spec.qos, &q);
+  r->reader = impl_->subscriber->create_datareader(t, q, r.get(), dds::StatusMask::data_available());
+  if (!r->reader) throw std::runtime_error("DdsBus: cannot create reader on '" + spec.name + "'");
+  impl_->readers.push_back(std::move(r));
+}
+
+int DdsBus::spin_once(TimeNs max_wait) {
+  Impl& m = *impl_;
+  TimeNs deadline = steady_ns() + max_wait;
+  for (const auto& t : m.timers) deadline = std::min(deadline, t.next_due);
+  std::deque<std::function<void()>> ready;
+  {
+    std::unique_lock<std::mutex> lock(m.mutex);
+    const TimeNs wait = deadline - steady_ns();
+    if (m.queue.empty() && wait > 0 && !m.stop_requested)
+      m.cv.wait_for(lock, std::chrono::nanoseconds(wait),
+                    [&] { return !m.queue.empty() || m.stop_requested.load(); });
+    ready.swap(m.queue);
+  }
+  int n = 0;
+  for (auto& f : ready) {
+    f();
+    ++n;
+  }
+  const TimeNs now = steady_ns();
+  for (size_t i = 0; i < m.timers.size(); ++i) {  // index: handlers may add timers
+    if (m.timers[i].next_due > now) continue;
+    // Keep the phase; skip ticks missed while the executor was busy.
+    const TimeNs period = m.timers[i].period;
+    m.timers[i].next_due += period * (1 + (now - m.timers[i].next_due) / period);
+    m.timers[i].handler();
+    ++n;
+  }
+  return n;
+}
+
+void DdsBus::spin(const std::atomic<bool>* external_stop) {
+  while (!impl_->stop_requested && !(external_stop && external_stop->load()))
+    spin_once(50 * kNsPerMs);
+}
+
+void DdsBus::stop() {
+  impl_->stop_requested = true;
+  impl_->cv.notify_all();
+}
+
+std::vector<DiscoveredTopic> DdsBus::discovered_topics() const {
+  std::lock_guard<std::mutex> lock(impl_->discovery_mutex);
+  std::vector<DiscoveredTopic> out;
+  for (const auto& kv : impl_->discovered) out.push_back(kv.second);
+  return out;
+}
+
+}  // namespace gust

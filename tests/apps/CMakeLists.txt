@@ -1,0 +1,18 @@
+# Apps: every gust_* answers --help and --version; gust_topic across processes
+# (domain ids 20-29).
+set(GUST_APPS gust_topic)
+foreach(app IN LISTS GUST_APPS)
+  if(TARGET ${app})
+    add_test(NAME ${app}.help COMMAND ${app} --help)
+    set_tests_properties(${app}.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
+    add_test(NAME ${app}.version COMMAND ${app} --version)
+    set_tests_properties(${app}.version PROPERTIES PASS_REGULAR_EXPRESSION "${app} [0-9]+\\.[0-9]+\\.[0-9]+")
+  endif()
+endforeach()
+
+add_executable(gust_topic_tests gust_topic_test.cpp)
+target_link_libraries(gust_topic_tests PRIVATE GTest::gtest_main gust_warnings)
+target_compile_definitions(gust_topic_tests PRIVATE GUST_TOPIC="$<TARGET_FILE:gust_topic>"
+  GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(gust_topic_tests gust_topic)
+gtest_discover_tests(gust_topic_tests PROPERTIES TIMEOUT 90)

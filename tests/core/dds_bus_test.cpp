@@ -1,0 +1,125 @@
+// DdsBus across two processes (domain ids 10-19, see tests/README.md).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "../common/child_process.hpp"
+#include "gust/core/dds_bus.hpp"
+#include "gust/msgs/messages.hpp"
+
+namespace gust {
+namespace {
+
+using testing::ChildProcess;
+
+DdsBusOptions options(int domain) {
+  DdsBusOptions o;
+  o.domain_id = domain;
+  o.profile_file = GUST_SOURCE_DIR "/config/dds/local.xml";
+  return o;
+}
+
+// Spin until pred() or timeout; true if pred() held.
+bool spin_for(DdsBus& bus, double seconds, const std::function<bool()>& pred) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    bus.spin_once(20 * kNsPerMs);
+  }
+  return pred();
+}
+
+TEST(DdsBus, TwoProcessesExchangeSamplesOnTheExecutorThread) {
+  ChildProcess peer({GUST_DDS_PEER, "--domain", "10", "--dds-profile", GUST_SOURCE_DIR "/config/dds/local.xml",
+                     "--mode", "echo"},
+                    "dds_peer_echo.log");
+  DdsBus bus(options(10));
+  auto ping = bus.advertise<msg::TrajectorySetpoint>("ping");
+  std::vector<double> got;
+  std::thread::id handler_thread;
+  bus.subscribe<msg::TrajectorySetpoint>("pong", [&](const msg::TrajectorySetpoint& m) {
+    got.push_back(m.position().x());
+    handler_thread = std::this_thread::get_id();
+  });
+  ASSERT_TRUE(spin_for(bus, 15.0, [&] { return ping.matched() > 0; })) << peer.output();
+  // Let the peer's writer match our reader too before sending.
+  spin_for(bus, 0.5, [] { return false; });
+  for (int i = 0; i < 20; ++i) {
+    msg::TrajectorySetpoint s;
+    s.position().x(i);
+    s.header().stamp_ns(bus.now());
+    ping.publish(s);
+    spin_for(bus, 0.02, [] { return false; });
+  }
+  ASSERT_TRUE(spin_for(bus, 10.0, [&] { return got.size() >= 20; })) << "got " << got.size();
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(got[i], 1000.0 + i);
+  EXPECT_EQ(handler_thread, std::this_thread::get_id());
+  EXPECT_EQ(bus.resolve("ping"), "uav1/ping");
+}
+
+TEST(DdsBus, LateJoinerGetsTheLatchedGoal) {
+  ChildProcess peer({GUST_DDS_PEER, "--domain", "11", "--mode", "latch"}, "dds_peer_latch.log");
+  // The peer publishes before we exist; transient-local must still deliver it.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  DdsBus bus(options(11));
+  double x = 0;
+  bus.subscribe<msg::Goal>("goal", [&](const msg::Goal& g) { x = g.x(); });
+  EXPECT_TRUE(spin_for(bus, 15.0, [&] { return x != 0; })) << peer.output();
+  EXPECT_EQ(x, 42.0);
+}
+
+TEST(DdsBus, DiscoverySeesTheTopicsOfAnotherProcess) {
+  ChildProcess peer({GUST_DDS_PEER, "--domain", "12", "--mode", "echo"}, "dds_peer_disc.log");
+  DdsBus bus(options(12));
+  auto has = [&](const std::string& name, const std::string& type) {
+    for (const auto& t : bus.discovered_topics())
+      if (t.name == name && t.type == type) return true;
+    return false;
+  };
+  EXPECT_TRUE(spin_for(bus, 15.0, [&] {
+    return has("uav1/pong", "gust::msg::TrajectorySetpoint") && has("uav1/goal", "gust::msg::Goal") &&
+           has("uav1/ping", "gust::msg::TrajectorySetpoint");
+  }));
+}
+
+TEST(DdsBus, TimersRunAtTheirPeriod) {
+  DdsBus bus(options(13));
+  int ticks = 0;
+  bus.timer(10 * kNsPerMs, [&] { ++ticks; });
+  spin_for(bus, 0.5, [] { return false; });
+  EXPECT_GE(ticks, 35);  // 50 nominal; a loaded CI machine may be late, never early
+  EXPECT_LE(ticks, 51);
+}
+
+TEST(DdsBus, BadOptionsAreRejectedWithTheCause) {
+  DdsBusOptions o;
+  o.domain_id = 300;
+  try {
+    DdsBus bus(o);
+    FAIL() << "domain 300 accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("domain id 300 is out of range"), std::string::npos);
+  }
+  o.domain_id = 14;
+  o.profile_file = "/nonexistent/profile.xml";
+  try {
+    DdsBus bus(o);
+    FAIL() << "missing profile accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'/nonexistent/profile.xml' cannot be opened"), std::string::npos);
+  }
+  const std::string bad = "bad_profile.xml";
+  std::ofstream(bad) << "<dds><profiles><participant profile_name=\"x\"><rtps><bogus>";
+  o.profile_file = bad;
+  try {
+    DdsBus bus(o);
+    FAIL() << "corrupt profile accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a valid Fast DDS XML profiles file"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace gust
