@@ -1,0 +1,13 @@
+# Simulator algorithm layer: world, forces, vehicle, autopilot, sensors, scenario files.
+# Pure C++/Eigen (no DDS, no bus); SimComponent / gust_sim wrap it.
+add_library(gust_sim_lib
+  src/autopilot.cpp
+  src/force_field.cpp
+  src/quadrotor.cpp
+  src/scenario.cpp
+  src/sensors.cpp
+  src/simulator.cpp
+  src/world.cpp
+)
+target_include_directories(gust_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(gust_sim_lib PUBLIC gust_core Eigen3::Eigen PRIVATE gust_warnings)
