@@ -15,6 +15,7 @@ add_library(gust_mapping_lib
   src/map_builder.cpp
   src/window_encoder.cpp
   src/synthetic_depth.cpp
+  src/gust_octree.cpp
 )
 target_include_directories(gust_mapping_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # OctoMap and PCL only export variables (no imported targets here), so mark their include

@@ -2,7 +2,10 @@ add_executable(gust_mapping_tests
   config_test.cpp
   builder_test.cpp
   view_test.cpp
+  internals_test.cpp
 )
+# internals_test.cpp checks the builder's private fast paths against OctoMap directly.
+target_include_directories(gust_mapping_tests PRIVATE ${PROJECT_SOURCE_DIR}/components/mapping/src)
 target_link_libraries(gust_mapping_tests PRIVATE gust_mapping_lib gust_occupancy_view GTest::gtest_main
   gust_warnings)
 gtest_discover_tests(gust_mapping_tests)

@@ -14,75 +14,6 @@
 namespace gust::mapping {
 
 using detail::GustOcTree;
-using detail::KeyHashSet;
-
-// ---------------------------------------------------------------------------------------
-// Private helpers
-
-namespace detail {
-
-int GustOcTree::update_key(const octomap::OcTreeKey& key, float log_odds, bool lazy) {
-  octomap::OcTreeNode* leaf = search(key);
-  if (leaf && ((log_odds >= 0 && leaf->getLogOdds() >= clamping_thres_max) ||
-               (log_odds <= 0 && leaf->getLogOdds() <= clamping_thres_min)))
-    return -1;
-  const int before = leaf ? (isNodeOccupied(leaf) ? 2 : 1) : 0;
-  bool created_root = false;
-  if (!root) {
-    root = new octomap::OcTreeNode();
-    ++tree_size;
-    created_root = true;
-  }
-  // The returned node is the updated leaf or, when the update pruned it, its parent: both
-  // carry the leaf's new value.
-  const octomap::OcTreeNode* after = updateNodeRecurs(root, created_root, key, 0, log_odds, lazy);
-  return (isNodeOccupied(after) ? 2 : 1) != before ? 1 : 0;
-}
-
-KeyHashSet::KeyHashSet() : slots_(size_t{1} << 16, 0), shift_(64 - 16) {}
-
-void KeyHashSet::clear() {
-  keys_.clear();
-  if (++generation_ == (uint64_t{1} << 16)) {  // tag wrapped: really clear once
-    std::fill(slots_.begin(), slots_.end(), 0);
-    generation_ = 1;
-  }
-}
-
-bool KeyHashSet::insert(uint64_t packed) {
-  if ((keys_.size() + 1) * 2 > slots_.size()) grow();
-  const size_t mask = slots_.size() - 1;
-  const uint64_t tag = generation_ << 48;
-  for (size_t i = slot_of(packed);; i = (i + 1) & mask) {
-    const uint64_t s = slots_[i];
-    if ((s >> 48) != generation_) {
-      slots_[i] = tag | packed;
-      keys_.push_back(packed);
-      return true;
-    }
-    if ((s & 0xFFFFFFFFFFFFull) == packed) return false;
-  }
-}
-
-bool KeyHashSet::contains(uint64_t packed) const {
-  const size_t mask = slots_.size() - 1;
-  for (size_t i = slot_of(packed);; i = (i + 1) & mask) {
-    const uint64_t s = slots_[i];
-    if ((s >> 48) != generation_) return false;
-    if ((s & 0xFFFFFFFFFFFFull) == packed) return true;
-  }
-}
-
-void KeyHashSet::grow() {
-  slots_.assign(slots_.size() * 2, 0);
-  --shift_;
-  generation_ = 1;
-  const std::vector<uint64_t> keys = std::move(keys_);
-  keys_.clear();
-  for (uint64_t k : keys) insert(k);
-}
-
-}  // namespace detail
 
 namespace {
 
@@ -135,9 +66,9 @@ std::string InsertSummary::brief() const {
     std::snprintf(buf, sizeof(buf),
                   "accepted: %zu points in, %zu NaN, %zu out of range, %zu beyond max range, %zu rays "
                   "after filter, %zu occupied + %zu free voxels updated, %zu changed; filter %.2f ms, "
-                  "update %.2f ms, prune %.2f ms",
+                  "raycast %.2f ms, update %.2f ms, prune %.2f ms",
                   points_in, nan_dropped, out_of_range, beyond_max_range, points_after_filter,
-                  occupied_voxels, free_voxels, changed_voxels, filter_ms, update_ms, prune_ms);
+                  occupied_voxels, free_voxels, changed_voxels, filter_ms, raycast_ms, update_ms, prune_ms);
   }
   return buf;
 }
@@ -151,7 +82,10 @@ uint64_t MapCounters::dropped_total() const {
 // ---------------------------------------------------------------------------------------
 
 struct MapBuilder::Impl {
-  explicit Impl(const MapBuilderConfig& c) : config(c), tree(make_tree(c)) {
+  explicit Impl(const MapBuilderConfig& c)
+      : config(c),
+        tree(make_tree(c)),
+        rays(static_cast<int32_t>(std::ceil(c.max_range / c.resolution)) + 2) {
     hits = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
     far = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
     const auto leaf = static_cast<float>(c.filter_leaf());
@@ -176,8 +110,8 @@ struct MapBuilder::Impl {
   pcl::PointCloud<pcl::PointXYZ>::Ptr hits, far;
   pcl::PointCloud<pcl::PointXYZ> hits_filtered, far_filtered;
   pcl::VoxelGrid<pcl::PointXYZ> grid;
-  KeyHashSet occupied_set, free_set, far_end_set;
-  octomap::KeyRay ray;
+  detail::RayGrid rays;
+  std::vector<uint64_t> updates;
   MapCounters counters;
   uint64_t revision = 0;
   TimeNs latest_stamp = 0;
@@ -245,58 +179,54 @@ InsertSummary MapBuilder::Impl::insert(std::span<const Eigen::Vector3f> pts,
   const auto t1 = Clock::now();
   s.filter_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
 
-  // 4: discretised ray casting into key sets.
-  occupied_set.clear();
-  free_set.clear();
-  far_end_set.clear();
-  const octomap::point3d o(org.x(), org.y(), org.z());
+  // 4: discretised ray casting into the ray grid: one ray per endpoint voxel.
+  const double inv_res = 1.0 / config.resolution;
+  rays.reset(coord_to_key(origin, inv_res));
   const bool crop = config.prune_outside_window;
   const KeyBox window = window_key_box(origin, config.window_half_extent, config.resolution);
   for (const pcl::PointXYZ& q : hit_pts.points) {
-    const octomap::point3d e(q.x, q.y, q.z);
-    octomap::OcTreeKey key;
-    if (!tree->coordToKeyChecked(e, key)) {
+    const Eigen::Vector3d e(q.x, q.y, q.z);
+    const Key3 k = coord_to_key(e, inv_res);
+    if (!key_in_tree(k)) {
       ++s.out_of_range;
       continue;
     }
-    if (!occupied_set.insert(detail::pack(key))) continue;  // one ray per endpoint voxel
-    if (tree->computeRayKeys(o, e, ray))
-      for (const octomap::OcTreeKey& k : ray) free_set.insert(detail::pack(k));
+    if (rays.mark_occupied(k)) rays.trace(origin, e, k, config.resolution);
   }
   for (const pcl::PointXYZ& q : far_pts.points) {
-    const octomap::point3d e(q.x, q.y, q.z);
-    octomap::OcTreeKey key;
-    if (!tree->coordToKeyChecked(e, key) || !far_end_set.insert(detail::pack(key))) continue;
-    if (tree->computeRayKeys(o, e, ray))
-      for (const octomap::OcTreeKey& k : ray) free_set.insert(detail::pack(k));
+    const Eigen::Vector3d e(q.x, q.y, q.z);
+    const Key3 k = coord_to_key(e, inv_res);
+    if (key_in_tree(k) && rays.mark_clearing_end(k)) rays.trace(origin, e, k, config.resolution);
   }
   counters.out_of_range_points += s.out_of_range;
+  const auto t_rays = Clock::now();
+  s.raycast_ms = std::chrono::duration<double, std::milli>(t_rays - t1).count();
 
-  // Each voxel once: misses first, then hits; occupied beats free within a scan.
-  const auto miss = static_cast<float>(tree->getProbMissLog());
-  const auto hit = static_cast<float>(tree->getProbHitLog());
-  for (uint64_t packed : free_set.keys()) {
-    if (occupied_set.contains(packed)) continue;
-    const octomap::OcTreeKey k = detail::unpack(packed);
-    if (crop && !window.contains(detail::to_key3(k))) continue;
-    ++s.free_voxels;
-    if (tree->update_key(k, miss, false) > 0) ++s.changed_voxels;
+  // Each voxel once, occupied beating free within a scan, applied in one tree descent.
+  updates.clear();
+  for (uint32_t cell : rays.free_cells()) {
+    if (rays.is_occupied(cell)) continue;
+    const Key3 k = rays.key_of(cell);
+    if (crop && !window.contains(k)) continue;
+    updates.push_back(detail::morton(k));
   }
-  for (uint64_t packed : occupied_set.keys()) {
-    const octomap::OcTreeKey k = detail::unpack(packed);
-    if (crop && !window.contains(detail::to_key3(k))) continue;
-    ++s.occupied_voxels;
-    if (tree->update_key(k, hit, false) > 0) ++s.changed_voxels;
+  s.free_voxels = updates.size();
+  for (uint32_t cell : rays.occupied_cells()) {
+    const Key3 k = rays.key_of(cell);
+    if (crop && !window.contains(k)) continue;
+    updates.push_back(detail::morton(k) | detail::kHitBit);
   }
+  s.occupied_voxels = updates.size() - s.free_voxels;
+  s.changed_voxels = tree->apply_updates(&updates);
   const auto t2 = Clock::now();
-  s.update_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  s.update_ms = std::chrono::duration<double, std::milli>(t2 - t_rays).count();
 
   // 5: crop to the window once the vehicle moved prune_margin since the last crop.
   vehicle = origin;
   bool removed = false;
   if (crop && (!have_prune_center ||
                (origin - prune_center).cwiseAbs().maxCoeff() >= config.prune_margin)) {
-    tree = detail::crop_tree(*tree, window, &removed);
+    removed = tree->crop(window);
     prune_center = origin;
     have_prune_center = true;
     s.pruned = true;

@@ -25,6 +25,9 @@ std::optional<ConfigIssue> MapBuilderConfig::validate() const {
   if (!(std::isfinite(min_range) && min_range >= 0)) return issue("min_range", min_range, ">= 0");
   if (!(std::isfinite(max_range) && max_range > min_range))
     return issue("max_range", max_range, "> min_range (" + num(min_range) + ")");
+  if (max_range > 200.0 * resolution)
+    return issue("max_range", max_range,
+                 "<= 200 x resolution (" + num(200.0 * resolution) + " m): bounds the ray grid");
   if (!(std::isfinite(max_clearing_range) && max_clearing_range > 0 &&
         max_clearing_range <= max_range))
     return issue("max_clearing_range", max_clearing_range,

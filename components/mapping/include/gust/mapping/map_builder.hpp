@@ -75,7 +75,8 @@ struct InsertSummary {
   size_t changed_voxels = 0;       // voxels whose occupied/free/unknown state changed
   bool pruned = false;             // the tree was cropped to the window this time
   double filter_ms = 0.0;          // validation + range filter + transform + voxel grid
-  double update_ms = 0.0;          // ray casting + tree updates
+  double raycast_ms = 0.0;         // ray casting into the voxel key sets
+  double update_ms = 0.0;          // tree updates (one per unique voxel)
   double prune_ms = 0.0;           // window crop (0 when not cropped)
   double total_ms = 0.0;
   std::string brief() const;       // one line for logs

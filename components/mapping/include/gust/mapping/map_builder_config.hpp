@@ -22,7 +22,9 @@ struct ConfigIssue {
 struct MapBuilderConfig {
   double resolution = 0.1;      // m, voxel edge; key `resolution`, in [0.01, 2]
   double min_range = 0.1;       // m, closer points dropped (propellers, lens); `min_range`
-  double max_range = 6.0;       // m, farther points are not marked occupied; `max_range`
+  // m, farther points are not marked occupied; `max_range`, <= 200 x resolution (the
+  // per-scan ray grid is (2 max_range / resolution)^3 bits).
+  double max_range = 6.0;
   // m, a point beyond max_range only proves free space up to this length along its ray;
   // in (0, max_range]. Key `max_clearing_range`.
   double max_clearing_range = 6.0;

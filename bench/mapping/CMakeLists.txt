@@ -1,0 +1,2 @@
+add_executable(gust_bench_mapping bench_mapping.cpp)
+target_link_libraries(gust_bench_mapping PRIVATE gust_mapping_lib gust_occupancy_view gust_warnings)
