@@ -58,7 +58,7 @@ const char* to_string(DropReason r) {
 }
 
 std::string InsertSummary::brief() const {
-  char buf[320];
+  char buf[512];
   if (!accepted) {
     std::snprintf(buf, sizeof(buf), "dropped (%s): %zu points, %zu non-finite", to_string(drop_reason),
                   points_in, nan_dropped);
@@ -94,7 +94,7 @@ struct MapBuilder::Impl {
 
   InsertSummary insert(std::span<const Eigen::Vector3f> pts, const Eigen::Isometry3d& pose,
                        TimeNs stamp);
-  // Points of `cloud` (or of the filtered copy) as a contiguous array.
+  // VoxelGrid output in `out`, or `in` itself when the filter is off.
   const pcl::PointCloud<pcl::PointXYZ>& filter(const pcl::PointCloud<pcl::PointXYZ>::Ptr& in,
                                                pcl::PointCloud<pcl::PointXYZ>& out);
   InsertSummary drop(InsertSummary s, DropReason r) {
