@@ -7,3 +7,12 @@ function(gust_app name)
 endfunction()
 
 gust_app(gust_topic gust_topic.cpp)
+
+if(TARGET gust_sim_component)
+  gust_app(gust_sim gust_sim.cpp)
+  target_link_libraries(gust_sim PRIVATE gust_sim_component)
+endif()
+if(TARGET gust_mapping_component)
+  gust_app(gust_mapping gust_mapping.cpp)
+  target_link_libraries(gust_mapping PRIVATE gust_mapping_component)
+endif()

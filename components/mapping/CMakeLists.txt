@@ -26,3 +26,10 @@ target_compile_definitions(gust_mapping_lib PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(gust_mapping_lib
   PUBLIC gust_occupancy_view gust_core Eigen3::Eigen ${OCTOMAP_LIBRARIES}
   PRIVATE ${PCL_LIBRARIES} gust_warnings)
+
+# The component (bus + messages), only when the DDS types are built.
+if(TARGET gust_msgs)
+  add_library(gust_mapping_component src/mapping_component.cpp)
+  target_include_directories(gust_mapping_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(gust_mapping_component PUBLIC gust_mapping_lib gust_msgs PRIVATE gust_warnings)
+endif()

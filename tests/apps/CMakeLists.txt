@@ -1,6 +1,6 @@
 # Apps: every gust_* answers --help and --version; gust_topic across processes
 # (domain ids 20-29).
-set(GUST_APPS gust_topic)
+set(GUST_APPS gust_topic gust_sim gust_mapping)
 foreach(app IN LISTS GUST_APPS)
   if(TARGET ${app})
     add_test(NAME ${app}.help COMMAND ${app} --help)
@@ -16,3 +16,14 @@ target_compile_definitions(gust_topic_tests PRIVATE GUST_TOPIC="$<TARGET_FILE:gu
   GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(gust_topic_tests gust_topic)
 gtest_discover_tests(gust_topic_tests PROPERTIES TIMEOUT 90)
+
+
+if(TARGET gust_sim AND TARGET gust_mapping)
+  add_executable(gust_sim_mapping_tests gust_sim_mapping_test.cpp)
+  target_link_libraries(gust_sim_mapping_tests PRIVATE GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_sim_mapping_tests PRIVATE GUST_SIM="$<TARGET_FILE:gust_sim>"
+    GUST_MAPPING="$<TARGET_FILE:gust_mapping>" GUST_TOPIC="$<TARGET_FILE:gust_topic>"
+    GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(gust_sim_mapping_tests gust_sim gust_mapping gust_topic)
+  gtest_discover_tests(gust_sim_mapping_tests PROPERTIES TIMEOUT 90)
+endif()

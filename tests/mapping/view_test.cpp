@@ -3,6 +3,7 @@
 
 #include <limits>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "gust/mapping/map_builder.hpp"
@@ -23,12 +24,15 @@ Eigen::Isometry3d pose_at(const Eigen::Vector3d& p, double yaw) {
 
 // A cluttered room: floor, walls and random pillars/boxes (seeded).
 std::vector<Box> clutter(uint32_t seed) {
-  std::vector<Box> s{{{-8, -8, -0.6}, {8, 8, -0.5}},  {{7.05, -8, -1}, {7.25, 8, 3}},
-                     {{-8, 6.05, -1}, {8, 6.25, 3}},   {{-8, -6.25, -1}, {8, -6.05, 3}}};
+  // The floor's faces lie mid-voxel, so rounding cannot flip a face voxel between tests.
+  std::vector<Box> s{{{-8, -8, -0.65}, {8, 8, -0.55}},
+                     {{7.05, -8, -1}, {7.25, 8, 3}},
+                     {{-8, 6.05, -1}, {8, 6.25, 3}},
+                     {{-8, -6.25, -1}, {8, -6.05, 3}}};
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> xy(-5, 6), sz(0.2, 0.8), h(0.5, 2.5);
   for (int i = 0; i < 14; ++i) {
-    const Eigen::Vector3d c(xy(rng), xy(rng), -0.5);
+    const Eigen::Vector3d c(xy(rng), xy(rng), -0.55);
     const Eigen::Vector3d e(sz(rng), sz(rng), h(rng));
     s.push_back({c - Eigen::Vector3d(e.x(), e.y(), 0), c + Eigen::Vector3d(e.x(), e.y(), e.z())});
   }
@@ -279,6 +283,50 @@ TEST(OccupancyView, BoxQueryMatchesBruteForce) {
     total += got.size();
   }
   EXPECT_GT(total, 200u);
+}
+
+// The acceptance figures on a synthetic flight: >= 95 % of the observed obstacle
+// surface voxels occupied, <= 1 % of the observed free voxels occupied (ground truth from
+// the scene boxes, noise-free rays).
+TEST(OccupancyView, FlightMapMatchesGroundTruthSurfaceAndFreeSpace) {
+  const Mapped m = map_scene(MapBuilderConfig{}, 12);
+  const MapSnapshot snap = m.builder->serialize_window(m.vehicle);
+  const OccupancyView v = parse_ok(snap);
+  const auto scene = clutter(3);
+  auto cube_hits_box = [&](const Key3& k) {
+    const Eigen::Vector3d lo = key_to_coord(k, 0.1).array() - 0.05, hi = lo.array() + 0.1;
+    for (const Box& b : scene)
+      if ((lo.array() < b.max.array()).all() && (hi.array() > b.min.array()).all()) return true;
+    return false;
+  };
+  std::set<Key3> surface, free_seen;
+  synthetic::DepthCamera cam;
+  cam.width = 80;
+  cam.height = 60;
+  for (int i = 0; i < 12; ++i) {
+    const double yaw = -1.2 + 2.4 * i / 11.0;
+    const auto pose = pose_at({-4.0 + 0.3 * i, 0.2 * std::sin(i), 0.8}, yaw);
+    const auto pts = synthetic::render(scene, cam, pose);
+    for (const auto& ps : pts) {
+      if (!ps.allFinite() || ps.norm() > 5.5) continue;
+      const Eigen::Vector3d w = pose * ps.cast<double>();
+      const Key3 hk = coord_to_key(w, 10.0);
+      if (v.in_window(w)) surface.insert(hk);
+      const Eigen::Vector3d o = pose.translation(), d = (w - o).normalized();
+      for (double t = 0.2; t < (w - o).norm() - 0.3; t += 0.05) {
+        const Eigen::Vector3d q = o + t * d;
+        const Key3 k = coord_to_key(q, 10.0);
+        if (v.in_window(q) && !cube_hits_box(k)) free_seen.insert(k);
+      }
+    }
+  }
+  size_t surf_occ = 0, free_occ = 0;
+  for (const Key3& k : surface) surf_occ += v.state(key_to_coord(k, 0.1)) == VoxelState::kOccupied;
+  for (const Key3& k : free_seen) free_occ += v.state(key_to_coord(k, 0.1)) == VoxelState::kOccupied;
+  ASSERT_GT(surface.size(), 1000u);
+  ASSERT_GT(free_seen.size(), 20000u);
+  EXPECT_GE(static_cast<double>(surf_occ) / static_cast<double>(surface.size()), 0.95);
+  EXPECT_LE(static_cast<double>(free_occ) / static_cast<double>(free_seen.size()), 0.01);
 }
 
 }  // namespace

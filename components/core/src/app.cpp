@@ -43,6 +43,15 @@ const std::atomic<bool>& install_stop_signals() {
   return g_stop;
 }
 
+ConfigNode load_config(const std::string& path) {
+  if (path.empty()) {
+    spdlog::info("no --config given: using the built-in defaults");
+    return ConfigNode::load_string("", "<defaults>");
+  }
+  spdlog::info("config: {}", path);
+  return ConfigNode::load_file(path);
+}
+
 int run_main(const std::string& process_name, const AppOptions& options, const std::function<int()>& body) {
   try {
     setup_logging(process_name, options.log_level);

@@ -111,7 +111,7 @@ struct DdsBus::Impl : public dds::DomainParticipantListener {
   std::map<std::string, dds::Topic*> topics;
   std::map<std::string, dds::TypeSupport> types;
   std::vector<std::unique_ptr<Reader>> readers;
-  std::vector<TimerEntry> timers;
+  std::deque<TimerEntry> timers;  // deque: a handler may add timers without moving itself
   dds::DataWriterQos writer_base;
   dds::DataReaderQos reader_base;
 

@@ -1,3 +1,4 @@
+#include <array>
 #include <cstring>
 
 #include "gust_octree.hpp"
@@ -31,17 +32,21 @@ class Encoder {
     data_->push_back(0);
     data_->push_back(0);
     const int32_t child_size = size / 2;
-    uint8_t codes[8];
+    std::array<uint8_t, 8> codes{};
+    // GCC 12 at -O2 reports a false "writing 8 bytes into a region of size 7" on this
+    // loop (a known -Wstringop-overflow false positive); the indices are 0..7.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wstringop-overflow"
     for (unsigned i = 0; i < 8; ++i) {
       const Key3 cb = child_base(base, child_size, i);
-      if (real_inner) {
-        codes[i] = t_.nodeChildExists(n, i)
-                       ? node(t_.getNodeChild(n, i), depth + 1, cb, kCodeUnknown, false)
-                       : static_cast<uint8_t>(kCodeUnknown);
-      } else {
-        codes[i] = node(nullptr, depth + 1, cb, leaf_code, false);
-      }
+      uint8_t code = kCodeUnknown;
+      if (!real_inner)
+        code = node(nullptr, depth + 1, cb, leaf_code, false);
+      else if (t_.nodeChildExists(n, i))
+        code = node(t_.getNodeChild(n, i), depth + 1, cb, kCodeUnknown, false);
+      codes[i] = code;
     }
+#pragma GCC diagnostic pop
     bool uniform = codes[0] == kCodeFree || codes[0] == kCodeOccupied;
     bool any = false;
     for (unsigned i = 0; i < 8; ++i) {

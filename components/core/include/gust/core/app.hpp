@@ -8,6 +8,7 @@
 #include <functional>
 #include <string>
 
+#include "gust/core/config.hpp"
 #include "gust/core/dds_bus.hpp"
 
 namespace gust {
@@ -29,6 +30,10 @@ DdsBusOptions make_dds_options(const AppOptions& options, const std::string& par
 
 // Installs SIGINT/SIGTERM handlers that set the returned flag (async-signal-safe).
 const std::atomic<bool>& install_stop_signals();
+
+// The file given with --config, or (empty path) an empty document so every key takes
+// its documented default; logs which.
+ConfigNode load_config(const std::string& path);
 
 // Runs body after setting up logging; turns ConfigError into exit 2 and any other
 // exception into exit 1, each with a one-line message naming the cause.

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <queue>
@@ -89,7 +90,7 @@ class LockstepBus final : public Bus {
   uint64_t events_processed_ = 0;
   bool stop_requested_ = false;
   std::map<std::string, std::unique_ptr<Topic>> topics_;
-  std::vector<Timer> timers_;
+  std::deque<Timer> timers_;  // deque: a handler may add timers without moving itself
   std::priority_queue<Event, std::vector<Event>, std::greater<Event>> queue_;
 };
 

@@ -1,0 +1,89 @@
+// gust_sim: the simulated world, vehicle, autopilot and sensors.
+//   gust_sim --scenario config/scenarios/wind_corridor.yaml            DDS, real time
+//   gust_sim --scenario config/scenarios/hover.yaml --lockstep --json  in-process, as fast
+//                                                                      as possible
+// With --lockstep no DDS participant is created: the simulator runs alone on simulated
+// time (no setpoints arrive, so the autopilot holds the start pose), which measures the
+// simulator's speed and checks a scenario. The last stdout line with --json is one JSON
+// object: the run summary plus realtime_factor.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "gust/core/app.hpp"
+#include "gust/core/lockstep_bus.hpp"
+#include "gust/sim/sim_component.hpp"
+
+namespace {
+
+std::string with_realtime_factor(const std::string& summary_json, double factor) {
+  // summary_json is one object; append the figure before the closing brace.
+  std::string s = summary_json;
+  const size_t close = s.rfind('}');
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), ",\"realtime_factor\":%.2f}", factor);
+  return s.substr(0, close) + buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"gust_sim: simulated quadrotor, autopilot, sensors and world", "gust_sim"};
+  gust::AppOptions opt;
+  std::string scenario_path;
+  int64_t seed = -1;
+  bool lockstep = false;
+  bool json = false;
+  double duration_s = 0.0;
+  gust::add_common_options(cli, &opt);
+  cli.add_option("--scenario", scenario_path, "scenario file (config/scenarios/*.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cli.add_option("--seed", seed, "override the scenario seed (forest layout, noise)");
+  cli.add_flag("--lockstep", lockstep, "run in-process on simulated time as fast as possible (no DDS)");
+  cli.add_option("--duration", duration_s, "stop after S simulated seconds (0 = the scenario's time limit)")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_flag("--json", json, "print the run summary as one JSON line at the end");
+  CLI11_PARSE(cli, argc, argv);
+
+  return gust::run_main("gust_sim", opt, [&]() -> int {
+    auto root = gust::load_config(opt.config);
+    const auto config = gust::sim::SimComponentConfig::load(root);
+    root.finish();
+    const auto scenario = gust::sim::load_scenario_file(
+        scenario_path, seed >= 0 ? std::optional<uint64_t>(static_cast<uint64_t>(seed)) : std::nullopt);
+    const double limit_s = duration_s > 0 ? duration_s : scenario.time_limit_s;
+    const auto& stop = gust::install_stop_signals();
+    std::string summary;
+
+    if (lockstep) {
+      gust::LockstepBus bus(opt.vehicle);
+      gust::sim::SimComponent sim(bus, scenario, config, [&](const gust::sim::Summary&) { bus.stop(); });
+      const auto t0 = std::chrono::steady_clock::now();
+      const gust::TimeNs end = gust::from_sec(limit_s);
+      // Chunks of 1 s simulated, so Ctrl-C and the progress line stay responsive.
+      while (!stop && !sim.finished() && bus.now() < end) {
+        bus.run_until(std::min(end, bus.now() + gust::kNsPerSec));
+        if (bus.stopped()) break;
+      }
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double sim_s = gust::to_sec(sim.simulator().time());
+      summary = with_realtime_factor(sim.simulator().summary().to_json(), sim_s / std::max(wall, 1e-9));
+      spdlog::info("lockstep: {:.1f} s simulated in {:.2f} s wall", sim_s, wall);
+    } else {
+      gust::DdsBus bus(gust::make_dds_options(opt, "gust_sim"));
+      // Linger after the end so the last events reach the other processes.
+      gust::sim::SimComponent sim(bus, scenario, config, [&](const gust::sim::Summary&) {
+        bus.timer(500 * gust::kNsPerMs, [&] { bus.stop(); });
+      });
+      spdlog::info("sim: scenario '{}' ({}), real time, domain {}, topics under {}/", scenario.name,
+                   scenario_path, opt.domain, opt.vehicle);
+      bus.timer(gust::from_sec(limit_s), [&] { bus.stop(); });
+      bus.spin(&stop);
+      summary = sim.simulator().summary().to_json();
+    }
+    spdlog::info("summary: {}", summary);
+    if (json) std::cout << summary << std::endl;
+    return 0;
+  });
+}

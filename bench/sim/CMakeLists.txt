@@ -1,0 +1,3 @@
+add_executable(gust_bench_sim_physics sim_physics_bench.cpp)
+target_link_libraries(gust_bench_sim_physics PRIVATE gust_sim_lib gust_warnings)
+target_compile_definitions(gust_bench_sim_physics PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

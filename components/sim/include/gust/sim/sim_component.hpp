@@ -1,0 +1,65 @@
+// SimComponent: the gust_sim process around Simulator.
+//
+// Inputs
+//   trajectory_setpoint (msg::TrajectorySetpoint, command class): handed to the
+//     autopilot at receive time. Samples with non-finite fields are dropped and counted.
+// Outputs (stamps are capture times, on the bus clock)
+//   imu 400 Hz, rotor_speeds 100 Hz, pose_measurement 20 Hz (released after its latency),
+//   depth_points 15 Hz (sensor frame + sensor pose), ground_truth 100 Hz (evaluation
+//   only), sim_events on event (latched); rates from the scenario's sensors section.
+// Timer: `step_rate_hz` (default 400 Hz): advances the physics to bus.now() and publishes
+//   what was sampled. Simulated time 0 is bus.now() at construction, so over DDS stamps
+//   are wall clock and in lockstep they are simulated time.
+// When the run ends (goal(s) reached, collision, landing, time limit) it publishes
+// SIM_FINISHED with the summary JSON and calls on_finished (the app stops its bus).
+#pragma once
+
+#include <functional>
+
+#include "gust/core/bus.hpp"
+#include "gust/core/config.hpp"
+#include "gust/core/log.hpp"
+#include "gust/msgs/messages.hpp"
+#include "gust/sim/simulator.hpp"
+
+namespace gust::sim {
+
+struct SimComponentConfig {
+  double step_rate_hz = 400.0;  // `step_rate_hz`, in [50, 2000]: publish granularity
+
+  static SimComponentConfig load(const ConfigNode& root);
+};
+
+class SimComponent {
+ public:
+  SimComponent(Bus& bus, const Scenario& scenario, const SimComponentConfig& config,
+               std::function<void(const Summary&)> on_finished = {});
+
+  const Simulator& simulator() const { return sim_; }
+  bool finished() const { return sim_.finished(); }
+  uint64_t rejected_setpoints() const { return rejected_setpoints_; }
+  // Simulated time 0 on the bus clock.
+  TimeNs epoch() const { return epoch_; }
+
+ private:
+  void on_setpoint(const msg::TrajectorySetpoint& sp);
+  void on_step();
+  void publish(const SimOutputs& out);
+
+  Bus& bus_;
+  Simulator sim_;
+  TimeNs epoch_;
+  std::function<void(const Summary&)> on_finished_;
+  bool finished_reported_ = false;
+  uint64_t rejected_setpoints_ = 0;
+  RateLimiter warn_limiter_{kNsPerSec};
+  uint32_t seq_imu_ = 0, seq_rotor_ = 0, seq_pose_ = 0, seq_depth_ = 0, seq_truth_ = 0, seq_event_ = 0;
+  Publisher<msg::Imu> imu_pub_;
+  Publisher<msg::RotorSpeeds> rotor_pub_;
+  Publisher<msg::PoseMeasurement> pose_pub_;
+  Publisher<msg::PointCloud> depth_pub_;
+  Publisher<msg::GroundTruth> truth_pub_;
+  Publisher<msg::SimEvent> event_pub_;
+};
+
+}  // namespace gust::sim
