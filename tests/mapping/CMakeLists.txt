@@ -9,3 +9,12 @@ target_include_directories(gust_mapping_tests PRIVATE ${PROJECT_SOURCE_DIR}/comp
 target_link_libraries(gust_mapping_tests PRIVATE gust_mapping_lib gust_occupancy_view GTest::gtest_main
   gust_warnings)
 gtest_discover_tests(gust_mapping_tests)
+
+# Against the simulator's world (ground truth from its geometry) when sim is built.
+if(TARGET gust_sim_lib)
+  add_executable(gust_mapping_sim_world_tests sim_world_test.cpp)
+  target_link_libraries(gust_mapping_sim_world_tests PRIVATE gust_mapping_lib gust_sim_lib GTest::gtest_main
+    gust_warnings)
+  target_compile_definitions(gust_mapping_sim_world_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(gust_mapping_sim_world_tests)
+endif()
