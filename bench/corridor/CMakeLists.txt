@@ -1,0 +1,2 @@
+add_executable(gust_bench_corridor bench_corridor.cpp)
+target_link_libraries(gust_bench_corridor PRIVATE gust_corridor_lib gust_warnings)

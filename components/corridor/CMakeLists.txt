@@ -1,0 +1,14 @@
+# Corridor algorithm layer (no DDS, no bus, no PCL): convex obstacle-free polytopes around
+# seed segments (FIRI-style inflation with an own MVIE solver) and the path covering.
+add_library(gust_corridor_lib
+  src/convex_polyhedron.cpp
+  src/corridor_builder.cpp
+  src/mvie.cpp
+  src/point_grid.cpp
+  src/polytope.cpp
+  src/polytope_builder.cpp
+  src/polytope_options.cpp
+  src/synthetic_forest.cpp
+)
+target_include_directories(gust_corridor_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(gust_corridor_lib PUBLIC Eigen3::Eigen gust_core PRIVATE gust_warnings)
