@@ -1,0 +1,17 @@
+# gust_corridor: convex obstacle-free polytopes covering the reference path.
+# Every key is optional; the values below are the defaults (CorridorOptions / PolytopeOptions).
+seed_length: 1.0          # m, longest path length one seed segment covers
+reuse_margin: 0.1         # m, a path sample stays on a polytope while this far inside it
+chord_tolerance: 0.05     # m, path samples inside a seed may leave its chord by this much
+max_polytopes: 200        # per corridor
+grid_cell: 0.5            # m, bucket size of the obstacle point grid
+polytope:
+  box_half_extent: [2.0, 2.0, 1.0]  # m, local box around the seed (points cropped to it)
+  inflation_radius: 0.3   # m, vehicle radius: obstacles keep this distance from every polytope
+  max_halfspaces: 30      # box faces included
+  max_iterations: 3       # FIRI rounds (separation + MVIE)
+  convergence_tolerance: 0.02  # stop when the ellipsoid volume grows by less than this fraction
+  seed_margin: 0.02       # m, every halfspace keeps the seed this far inside (less if tighter)
+  mvie_tolerance: 0.001   # MVIE optimality gap, log-det units
+  initial_ellipsoid: clearance  # clearance | thin
+  final_mvie: false       # solve the MVIE of the final polytope too

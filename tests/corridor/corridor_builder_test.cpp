@@ -1,0 +1,170 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gust/corridor/convex_polyhedron.hpp"
+#include "gust/corridor/corridor_builder.hpp"
+#include "gust/corridor/synthetic_forest.hpp"
+#include "safety.hpp"
+
+namespace gust::corridor {
+namespace {
+
+std::vector<Eigen::Vector3d> wavy_path(double step) {
+  std::vector<Eigen::Vector3d> p;
+  for (double x = 2.0; x <= 28.0 + 1e-9; x += step) p.emplace_back(x, 10.0 + 3.0 * std::sin(x / 4.0), 1.5 + 0.3 * std::sin(x / 3.0));
+  return p;
+}
+
+Forest lane_forest(const std::vector<Eigen::Vector3d>& lane, uint64_t seed) {
+  ForestOptions fo;
+  fo.seed = seed;
+  fo.size = {30, 20};
+  fo.target_points = 60000;
+  fo.lane = lane;
+  fo.lane_clearance = 1.0;
+  return make_forest(fo);
+}
+
+void expect_valid_corridor(const Corridor& c, const CorridorSummary& s, const std::vector<Eigen::Vector3d>& path,
+                           const std::vector<Eigen::Vector3d>& cloud, double r) {
+  ASSERT_TRUE(s.usable) << s.message;
+  ASSERT_EQ(c.sample_polytope.size(), path.size());
+  ASSERT_FALSE(c.polytopes.empty());
+  EXPECT_EQ(s.polytopes, static_cast<int>(c.polytopes.size()));
+  EXPECT_EQ(c.sample_polytope.front(), 0u);
+  EXPECT_EQ(c.sample_polytope.back(), c.polytopes.size() - 1);
+  for (size_t i = 0; i < path.size(); ++i) {
+    ASSERT_LT(c.sample_polytope[i], c.polytopes.size());
+    if (i > 0) {  // ordered along the path, no polytope skipped
+      EXPECT_GE(c.sample_polytope[i], c.sample_polytope[i - 1]);
+      EXPECT_LE(c.sample_polytope[i], c.sample_polytope[i - 1] + 1) << "sample " << i;
+    }
+    EXPECT_GE(c.polytopes[c.sample_polytope[i]].slack(path[i]), 0.0) << "sample " << i;
+  }
+  for (size_t k = 0; k < c.polytopes.size(); ++k) {
+    const Polytope& P = c.polytopes[k];
+    EXPECT_GT(P.slack(P.seed_start), 0.0);
+    EXPECT_GT(P.slack(P.seed_end), 0.0);
+    EXPECT_EQ(test::points_within(P, cloud, r), 0) << "polytope " << k;
+    if (k + 1 < c.polytopes.size()) {
+      const Polytope& Q = c.polytopes[k + 1];
+      // Each next seed starts inside the previous polytope: they share a full-volume piece.
+      EXPECT_GT(P.slack(Q.seed_start), 0.0) << "polytope " << k;
+      HalfspaceNormals A(P.size() + Q.size(), 3);
+      Eigen::VectorXd b(P.size() + Q.size());
+      A << P.normals, Q.normals;
+      b << P.offsets, Q.offsets;
+      EXPECT_GT(ConvexPolyhedron::from_halfspaces(A, b).volume(), 1e-6) << "polytopes " << k << ", " << k + 1;
+    }
+  }
+}
+
+TEST(CorridorBuilder, CoversAForestLaneWithOverlappingSafePolytopes) {
+  const auto path = wavy_path(0.1);
+  const Forest forest = lane_forest(path, 3);
+  ASSERT_GT(forest.points.size(), 50000u);
+  CorridorBuilder builder{CorridorOptions{}};
+  Corridor c;
+  CorridorSummary s;
+  ASSERT_TRUE(builder.build(path, forest.points, &c, &s)) << s.message;
+  expect_valid_corridor(c, s, path, forest.points, 0.3);
+  EXPECT_EQ(s.termination, CorridorTermination::kSuccess);
+  EXPECT_EQ(s.polytope_summaries.size(), c.polytopes.size());
+  double length = 0;
+  for (size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
+  EXPECT_NEAR(s.path_length_m, length, 1e-9);
+  // Polytopes are large: far fewer than one per metre of path.
+  EXPECT_LT(static_cast<double>(c.polytopes.size()), s.path_length_m);
+  for (const Polytope& P : c.polytopes) EXPECT_LE(P.size(), 30);
+}
+
+TEST(CorridorBuilder, SparseSamplesAndThinReference) {
+  // Samples 1.7 m apart (longer than seed_length): seeds end between samples.
+  const auto dense = wavy_path(0.1);
+  const Forest forest = lane_forest(dense, 4);
+  const auto sparse = wavy_path(1.7);
+  CorridorOptions o;
+  o.polytope = PolytopeOptions::firi_reference(2);
+  o.reuse_margin = 0.3;
+  CorridorBuilder builder(o);
+  Corridor c;
+  CorridorSummary s;
+  ASSERT_TRUE(builder.build(sparse, forest.points, &c, &s)) << s.message;
+  expect_valid_corridor(c, s, sparse, forest.points, 0.3);
+}
+
+TEST(CorridorBuilder, SingleSampleAndRepeatedSamples) {
+  const std::vector<Eigen::Vector3d> cloud = {{1, 1, 0}, {-1, 0.5, 0.2}};
+  CorridorBuilder builder{CorridorOptions{}};
+  Corridor c;
+  CorridorSummary s;
+  std::vector<Eigen::Vector3d> one = {{0, 0, 0}};
+  ASSERT_TRUE(builder.build(one, cloud, &c, &s)) << s.message;
+  ASSERT_EQ(c.polytopes.size(), 1u);
+  EXPECT_EQ(c.sample_polytope, std::vector<uint32_t>{0});
+  EXPECT_EQ(c.polytopes[0].seed_start, c.polytopes[0].seed_end);
+  expect_valid_corridor(c, s, one, cloud, 0.3);
+
+  std::vector<Eigen::Vector3d> rep = {{0, 0, 0}, {0, 0, 0}, {0.5, 0, 0}, {0.5, 0, 0}, {0.5, 0, 0}, {2.5, -0.5, 0}};
+  ASSERT_TRUE(builder.build(rep, cloud, &c, &s)) << s.message;
+  expect_valid_corridor(c, s, rep, cloud, 0.3);
+}
+
+TEST(CorridorBuilder, EmptyCloudIsOneBoxPerSeedLength) {
+  std::vector<Eigen::Vector3d> line;
+  for (int i = 0; i <= 100; ++i) line.emplace_back(0.1 * i, 0, 0);  // 10 m straight
+  CorridorBuilder builder{CorridorOptions{}};
+  Corridor c;
+  CorridorSummary s;
+  ASSERT_TRUE(builder.build(line, std::vector<Eigen::Vector3d>{}, &c, &s)) << s.message;
+  expect_valid_corridor(c, s, line, {}, 0.3);
+  // Each box reaches 1.7 m past its 1 m seed (2 m half extent - r): > 2.5 m of path each.
+  EXPECT_LE(c.polytopes.size(), 4u);
+}
+
+TEST(CorridorBuilder, PathThroughAnObstacleFailsNamingTheSample) {
+  std::vector<Eigen::Vector3d> line;
+  for (int i = 0; i <= 60; ++i) line.emplace_back(0.1 * i, 0, 0);
+  const std::vector<Eigen::Vector3d> cloud = {{4.0, 0.1, 0.0}, {2, 3, 0}};
+  CorridorBuilder builder{CorridorOptions{}};
+  Corridor c;
+  CorridorSummary s;
+  EXPECT_FALSE(builder.build(line, cloud, &c, &s));
+  EXPECT_EQ(s.termination, CorridorTermination::kSeedInCollision);
+  EXPECT_FALSE(s.usable);
+  EXPECT_TRUE(c.polytopes.empty());
+  EXPECT_TRUE(c.sample_polytope.empty());
+  // The last free start is within the inflation radius (+ margins) of x = 4 - 0.29.
+  ASSERT_GE(s.failed_sample, 30);
+  EXPECT_LE(s.failed_sample, 40);
+  EXPECT_NE(s.message.find("(4.000, 0.100, 0.000)"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("near sample"), std::string::npos) << s.message;
+  EXPECT_GT(s.seed_retries, 0);
+}
+
+TEST(CorridorBuilder, InvalidInputsAndPolytopeLimit) {
+  CorridorBuilder builder{CorridorOptions{}};
+  Corridor c;
+  CorridorSummary s;
+  EXPECT_FALSE(builder.build({}, std::vector<Eigen::Vector3d>{}, &c, &s));
+  EXPECT_EQ(s.termination, CorridorTermination::kInvalidInput);
+  EXPECT_EQ(s.message, "no path samples");
+  std::vector<Eigen::Vector3d> bad = {{0, 0, 0}, {1, std::nan(""), 0}};
+  EXPECT_FALSE(builder.build(bad, std::vector<Eigen::Vector3d>{}, &c, &s));
+  EXPECT_EQ(s.termination, CorridorTermination::kInvalidInput);
+  EXPECT_EQ(s.failed_sample, 1);
+  EXPECT_NE(s.message.find("sample 1"), std::string::npos);
+
+  CorridorOptions o;
+  o.max_polytopes = 2;
+  CorridorBuilder limited(o);
+  std::vector<Eigen::Vector3d> line;
+  for (int i = 0; i <= 300; ++i) line.emplace_back(0.1 * i, 0, 0);  // 30 m
+  EXPECT_FALSE(limited.build(line, std::vector<Eigen::Vector3d>{}, &c, &s));
+  EXPECT_EQ(s.termination, CorridorTermination::kPolytopeLimit);
+  EXPECT_NE(s.message.find("max_polytopes = 2"), std::string::npos) << s.message;
+}
+
+}  // namespace
+}  // namespace gust::corridor

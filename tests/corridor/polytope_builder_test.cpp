@@ -1,0 +1,274 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "gust/corridor/convex_polyhedron.hpp"
+#include "gust/corridor/point_grid.hpp"
+#include "gust/corridor/polytope_builder.hpp"
+#include "gust/corridor/synthetic_forest.hpp"
+#include "safety.hpp"
+
+namespace gust::corridor {
+namespace {
+
+double seg_dist(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+// Normals unit, seed inside with the reported margin, no point within r, ellipsoid inside.
+void expect_valid(const Polytope& P, const PolytopeSummary& s, const std::vector<Eigen::Vector3d>& cloud, double r) {
+  ASSERT_TRUE(s.usable) << s.message;
+  ASSERT_GE(P.size(), 4);
+  EXPECT_EQ(P.size(), s.halfspaces);
+  for (int i = 0; i < P.size(); ++i) EXPECT_NEAR(P.normals.row(i).norm(), 1.0, 1e-12);
+  EXPECT_GE(P.slack(P.seed_start), s.seed_margin - 1e-9);
+  EXPECT_GE(P.slack(P.seed_end), s.seed_margin - 1e-9);
+  EXPECT_GT(s.seed_margin, 0.0);
+  EXPECT_EQ(test::points_within(P, cloud, r), 0);
+  for (int i = 0; i < P.size(); ++i) EXPECT_LE(P.ellipsoid.support(P.normals.row(i).transpose()), P.offsets(i) + 1e-9);
+  EXPECT_NEAR(P.volume_m3, ConvexPolyhedron::from_halfspaces(P.normals, P.offsets).volume(), 1e-9);
+  EXPECT_GT(P.volume_m3, P.ellipsoid.volume());
+}
+
+std::vector<Eigen::Vector3d> random_cloud(int n, uint64_t seed, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3d> c;
+  for (int i = 0; i < n; ++i)
+    c.push_back(lo + Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(hi - lo));
+  return c;
+}
+
+TEST(PolytopeBuilder, RandomCloudsAreExcludedAndSeedsContained) {
+  for (const auto& opt : {PolytopeOptions{}, PolytopeOptions::firi_reference(4)}) {
+    PolytopeBuilder builder(opt);
+    int built = 0;
+    for (uint64_t seed = 1; seed <= 30; ++seed) {
+      const auto cloud = random_cloud(400, seed, {-4, -4, -2}, {5, 4, 2});
+      const Eigen::Vector3d s(0, 0, 0), e(1, 0.2, 0.1);
+      double clear = 1e9;
+      for (const auto& p : cloud) clear = std::min(clear, seg_dist(p, s, e));
+      Polytope P;
+      PolytopeSummary sum;
+      const bool ok = builder.build(cloud, s, e, &P, &sum);
+      if (clear < opt.inflation_radius + 1e-3) {
+        EXPECT_FALSE(ok);
+        EXPECT_EQ(sum.termination, PolytopeTermination::kSeedInCollision);
+        continue;
+      }
+      ASSERT_TRUE(ok) << sum.message;
+      ++built;
+      EXPECT_NEAR(sum.seed_clearance, clear, 1e-12);
+      expect_valid(P, sum, cloud, opt.inflation_radius);
+      EXPECT_LE(P.size(), opt.max_halfspaces);
+    }
+    EXPECT_GE(built, 10);
+  }
+}
+
+TEST(PolytopeBuilder, GridAndRawCloudGiveTheSamePolytope) {
+  const auto cloud = random_cloud(3000, 9, {-10, -10, -3}, {10, 10, 3});
+  const PointGrid grid(cloud, 0.5);
+  PolytopeBuilder builder{PolytopeOptions{}};
+  // A free seed: search a few.
+  int compared = 0;
+  for (int k = 0; k < 40 && compared < 5; ++k) {
+    const Eigen::Vector3d s(-5 + 0.25 * k, 0.1 * k - 2, 0), e = s + Eigen::Vector3d(0.8, 0.3, 0.1);
+    Polytope a, b;
+    PolytopeSummary sa, sb;
+    const bool oa = builder.build(grid, s, e, &a, &sa);
+    const bool ob = builder.build(cloud, s, e, &b, &sb);
+    ASSERT_EQ(oa, ob);
+    if (!oa) continue;
+    ++compared;
+    EXPECT_EQ(sa.points_in_box, sb.points_in_box);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_NEAR(a.volume_m3, b.volume_m3, 1e-9);  // crop order may differ; the set may not
+    expect_valid(a, sa, cloud, 0.3);
+  }
+  EXPECT_GE(compared, 3);
+}
+
+TEST(PolytopeBuilder, NoPointsGivesTheShrunkBox) {
+  PolytopeOptions o;
+  o.final_mvie = true;
+  PolytopeBuilder builder(o);
+  Polytope P;
+  PolytopeSummary s;
+  const Eigen::Vector3d a(1, 2, 3), b(2, 2.5, 3);
+  ASSERT_TRUE(builder.build(std::vector<Eigen::Vector3d>{}, a, b, &P, &s)) << s.message;
+  EXPECT_EQ(P.size(), 6);
+  EXPECT_TRUE(std::isinf(s.seed_clearance));
+  // Box: AABB(seed) +- (2, 2, 1), shrunk by r = 0.3.
+  const double vol = (1 + 4 - 0.6) * (0.5 + 4 - 0.6) * (0 + 2 - 0.6);
+  EXPECT_NEAR(P.volume_m3, vol, 1e-9);
+  EXPECT_EQ(s.points_in_box, 0u);
+  // The MVIE of a box has the half edges as semi-axes.
+  EXPECT_NEAR(P.ellipsoid.volume(), 4.0 / 3.0 * M_PI * vol / 8.0, 4.0 / 3.0 * M_PI * vol / 8.0 * 2e-3);
+  EXPECT_EQ(s.termination, PolytopeTermination::kConverged);
+}
+
+TEST(PolytopeBuilder, SeedInCollisionIsAClearError) {
+  PolytopeBuilder builder{PolytopeOptions{}};
+  std::vector<Eigen::Vector3d> cloud = {{0.5, 0.2, 0.0}, {3, 3, 0}};
+  Polytope P;
+  PolytopeSummary s;
+  EXPECT_FALSE(builder.build(cloud, {0, 0, 0}, {1, 0, 0}, &P, &s));
+  EXPECT_EQ(s.termination, PolytopeTermination::kSeedInCollision);
+  EXPECT_FALSE(s.usable);
+  EXPECT_EQ(P.size(), 0);
+  EXPECT_NE(s.message.find("(0.500, 0.200, 0.000)"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("0.2000 m"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("0.300"), std::string::npos) << s.message;
+  // A point on the seed itself.
+  cloud = {{0.5, 0.0, 0.0}};
+  EXPECT_FALSE(builder.build(cloud, {0, 0, 0}, {1, 0, 0}, &P, &s));
+  EXPECT_EQ(s.termination, PolytopeTermination::kSeedInCollision);
+  // Just outside the inflation radius: fine, and the margin shrinks to fit.
+  cloud = {{0.5, 0.305, 0.0}};
+  ASSERT_TRUE(builder.build(cloud, {0, 0, 0}, {1, 0, 0}, &P, &s)) << s.message;
+  EXPECT_NEAR(s.seed_margin, 0.0025, 1e-9);
+  expect_valid(P, s, cloud, 0.3);
+}
+
+TEST(PolytopeBuilder, ZeroLengthSeedIsAPointSeed) {
+  const auto cloud = random_cloud(300, 4, {-3, -3, -1.5}, {3, 3, 1.5});
+  PolytopeBuilder builder{PolytopeOptions{}};
+  int built = 0;
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::Vector3d s(-1 + 0.1 * k, 0.05 * k, 0);
+    Polytope P;
+    PolytopeSummary sum;
+    if (!builder.build(cloud, s, s, &P, &sum)) {
+      EXPECT_EQ(sum.termination, PolytopeTermination::kSeedInCollision);
+      continue;
+    }
+    ++built;
+    expect_valid(P, sum, cloud, 0.3);
+  }
+  EXPECT_GE(built, 3);
+}
+
+TEST(PolytopeBuilder, DuplicatePointsChangeNothing) {
+  const auto cloud = random_cloud(300, 12, {-3, -3, -1.5}, {4, 3, 1.5});
+  std::vector<Eigen::Vector3d> dup;
+  for (const auto& p : cloud)
+    for (int k = 0; k < 3; ++k) dup.push_back(p);
+  PolytopeBuilder builder{PolytopeOptions{}};
+  int compared = 0;
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::Vector3d s(-1 + 0.2 * k, 0.1 * k - 1, 0), e = s + Eigen::Vector3d(1, 0, 0);
+    Polytope a, b;
+    PolytopeSummary sa, sb;
+    const bool oa = builder.build(cloud, s, e, &a, &sa);
+    ASSERT_EQ(oa, builder.build(dup, s, e, &b, &sb));
+    if (!oa) continue;
+    ++compared;
+    EXPECT_EQ(a.normals, b.normals);
+    EXPECT_EQ(a.offsets, b.offsets);
+    EXPECT_EQ(sb.points_in_box, 3 * sa.points_in_box);
+  }
+  EXPECT_GE(compared, 3);
+}
+
+TEST(PolytopeBuilder, CoplanarWallGivesOnePlaneAtTheInflationRadius) {
+  // A dense wall x = 1 in front of a seed along y: the polytope reaches x = 1 - r there.
+  std::vector<Eigen::Vector3d> wall;
+  for (int i = -40; i <= 40; ++i)
+    for (int j = -20; j <= 20; ++j) wall.emplace_back(1.0, 0.1 * i, 0.1 * j);
+  PolytopeBuilder builder{PolytopeOptions{}};
+  Polytope P;
+  PolytopeSummary s;
+  ASSERT_TRUE(builder.build(wall, {0, -0.5, 0}, {0, 0.5, 0}, &P, &s)) << s.message;
+  expect_valid(P, s, wall, 0.3);
+  EXPECT_LE(P.size(), 8);
+  EXPECT_TRUE(P.contains({0.69, 0.0, 0.0}));
+  EXPECT_FALSE(P.contains({0.71, 0.0, 0.0}));
+  EXPECT_TRUE(P.contains({-1.69, 0.0, 0.0}));  // the box on the free side
+}
+
+TEST(PolytopeBuilder, NonFiniteInputs) {
+  PolytopeBuilder builder{PolytopeOptions{}};
+  Polytope P;
+  PolytopeSummary s;
+  EXPECT_FALSE(builder.build(std::vector<Eigen::Vector3d>{}, {0, std::nan(""), 0}, {1, 0, 0}, &P, &s));
+  EXPECT_EQ(s.termination, PolytopeTermination::kInvalidInput);
+  EXPECT_NE(s.message.find("not finite"), std::string::npos);
+  std::vector<Eigen::Vector3d> cloud = {{std::nan(""), 0, 0}, {0.5, 1.0, 0}, {INFINITY, 1, 1}};
+  ASSERT_TRUE(builder.build(cloud, {0, 0, 0}, {1, 0, 0}, &P, &s)) << s.message;
+  EXPECT_EQ(s.points_in_box, 1u);
+  const PointGrid grid(cloud, 0.5);
+  EXPECT_EQ(grid.size(), 1u);
+  EXPECT_EQ(grid.dropped(), 2u);
+}
+
+TEST(PolytopeBuilder, HalfspaceCapIsMetByShrinkingTheBox) {
+  // Points on a sphere shell around the seed need many halfspaces.
+  std::vector<Eigen::Vector3d> shell;
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int i = 0; i < 600; ++i) {
+    const Eigen::Vector3d d = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    shell.push_back(Eigen::Vector3d(0.5, 0, 0) + (1.0 + 0.6 * std::abs(g(rng))) * d);
+  }
+  PolytopeOptions o;
+  o.max_halfspaces = 200;
+  Polytope P;
+  PolytopeSummary s;
+  ASSERT_TRUE(PolytopeBuilder(o).build(shell, {0, 0, 0}, {1, 0, 0}, &P, &s));
+  const int uncapped = P.size();
+  ASSERT_GT(uncapped, 14);
+  o.max_halfspaces = 14;
+  PolytopeBuilder capped(o);
+  ASSERT_TRUE(capped.build(shell, {0, 0, 0}, {1, 0, 0}, &P, &s)) << s.message;
+  expect_valid(P, s, shell, 0.3);
+  if (s.cap_exceeded) {
+    EXPECT_GT(P.size(), 14);
+    EXPECT_EQ(s.box_shrinks, 3);
+  } else {
+    EXPECT_LE(P.size(), 14);
+    EXPECT_GE(s.box_shrinks, 1);
+  }
+  EXPECT_LE(s.halfspaces, std::max(14, uncapped));
+}
+
+TEST(PolytopeBuilder, ForestSeedsDefaultVolumeAtLeastFiriFourIterations) {
+  ForestOptions fo;
+  fo.seed = 21;
+  fo.size = {20, 20};
+  fo.target_points = 40000;
+  const Forest forest = make_forest(fo);
+  const PointGrid grid(forest.points, 0.5);
+  PolytopeBuilder fast{PolytopeOptions{}};
+  PolytopeBuilder firi{PolytopeOptions::firi_reference(4)};
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double v_fast = 0, v_firi = 0;
+  int n = 0;
+  std::vector<Eigen::Vector3d> local;
+  for (int k = 0; k < 200 && n < 25; ++k) {
+    const Eigen::Vector3d s(3 + 14 * u(rng), 3 + 14 * u(rng), 1 + u(rng));
+    const double yaw = 6.283 * u(rng);
+    const Eigen::Vector3d e = s + Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0);
+    Polytope a, b;
+    PolytopeSummary sa, sb;
+    if (!fast.build(grid, s, e, &a, &sa)) continue;
+    ASSERT_TRUE(firi.build(grid, s, e, &b, &sb)) << sb.message;
+    local.clear();
+    grid.crop(Eigen::Vector3d(-1, -1, -1) * 10 + s, Eigen::Vector3d(1, 1, 1) * 10 + s, &local);
+    expect_valid(a, sa, local, 0.3);
+    expect_valid(b, sb, local, 0.3);
+    v_fast += a.volume_m3;
+    v_firi += b.volume_m3;
+    ++n;
+  }
+  ASSERT_GE(n, 20);
+  EXPECT_GE(v_fast, v_firi);
+}
+
+}  // namespace
+}  // namespace gust::corridor
