@@ -1,0 +1,13 @@
+# Front-end algorithm layer (no DDS): kinodynamic A* with the nominal force, its path type
+# and the collision-checker interface (analytic + OccupancyView adapter).
+add_library(gust_frontend_lib
+  src/collision_checker.cpp
+  src/double_integrator.cpp
+  src/kinodynamic_astar.cpp
+  src/occupancy_checker.cpp
+  src/search_options.cpp
+  src/search_result.cpp
+)
+target_include_directories(gust_frontend_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(gust_frontend_lib PUBLIC Eigen3::Eigen gust_core gust_occupancy_view
+  PRIVATE gust_warnings)

@@ -1,0 +1,70 @@
+// CollisionCheckers over the mapping team's OccupancyView (the decoded `occupancy_map`
+// window). The only files of the front end that see the mapping API, so a change there
+// stays here. The view's policy decides unknown / outside-window space (by default:
+// unknown inside the window free, outside the window occupied, so a search stays inside
+// the window).
+//
+//  - OccupancyViewChecker: every query is OccupancyView::is_occupied_inflated (scans the
+//    ~(2r/res)^3 voxels of the sphere's bounding box).
+//  - InflatedViewChecker: the same answers, O(1) for almost every query. Built once per
+//    map for one radius (the search's inflation_radius): each voxel is labelled "free for
+//    any point in it", "occupied for any point in it" or "near an obstacle surface"; only
+//    the last falls back to the exact view query. Build cost ~ occupied voxels x the
+//    ball's voxel count; build it when a map arrives, search many times.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "gust/frontend/collision_checker.hpp"
+
+namespace gust::mapping {
+class OccupancyView;
+}
+
+namespace gust::frontend {
+
+class OccupancyViewChecker final : public CollisionChecker {
+ public:
+  // Keeps a reference: `view` must outlive the checker.
+  explicit OccupancyViewChecker(const mapping::OccupancyView& view) : view_(&view) {}
+  // Free when no voxel the view calls occupied has its cube within `radius` of p.
+  bool is_free(const Eigen::Vector3d& p, double radius) const override;
+  // The window, when the view's policy makes outside-window space occupied.
+  bool known_region(Eigen::Vector3d* min, Eigen::Vector3d* max) const override;
+
+ private:
+  const mapping::OccupancyView* view_;
+};
+
+class InflatedViewChecker final : public CollisionChecker {
+ public:
+  // Keeps a reference: `view` must outlive the checker. radius (m) >= 0, finite (else
+  // std::invalid_argument).
+  InflatedViewChecker(const mapping::OccupancyView& view, double radius);
+
+  // Exactly OccupancyViewChecker's answer. Queries at another radius go to the view.
+  bool is_free(const Eigen::Vector3d& p, double radius) const override;
+  bool known_region(Eigen::Vector3d* min, Eigen::Vector3d* max) const override;
+
+  double radius() const { return radius_; }
+  // Voxels labelled "near a surface" (exact query needed), for benchmarks.
+  size_t boundary_voxels() const { return boundary_count_; }
+  size_t voxels() const { return labels_.size(); }
+
+ private:
+  enum Label : uint8_t { kFree = 0, kBoundary = 1, kBlocked = 2 };
+  const mapping::OccupancyView* view_;
+  double radius_;
+  double resolution_;
+  Eigen::Vector3d origin_;      // m, min corner of the window
+  Eigen::Vector3d max_corner_;  // m
+  bool faces_block_;            // outside-window space is occupied
+  std::array<int64_t, 3> dims_{0, 0, 0};
+  std::vector<uint8_t> labels_;  // Label per voxel, x fastest
+  size_t boundary_count_ = 0;
+};
+
+}  // namespace gust::frontend
