@@ -1,0 +1,2 @@
+add_executable(gust_bench_force_estimator force_estimator_bench.cpp)
+target_link_libraries(gust_bench_force_estimator PRIVATE gust_force_estimator_sim gust_warnings)
