@@ -12,6 +12,6 @@ polytope:
   max_iterations: 3       # FIRI rounds (separation + MVIE)
   convergence_tolerance: 0.02  # stop when the ellipsoid volume grows by less than this fraction
   seed_margin: 0.02       # m, every halfspace keeps the seed this far inside (less if tighter)
-  mvie_tolerance: 0.001   # MVIE optimality gap, log-det units
+  mvie_tolerance: 0.01    # MVIE optimality gap, log-det units (1 % ellipsoid volume)
   initial_ellipsoid: clearance  # clearance | thin
   final_mvie: false       # solve the MVIE of the final polytope too

@@ -72,7 +72,7 @@ double mean(const std::vector<double>& v) {
 }
 
 struct Figures {
-  std::vector<double> us, volume, halfspaces, points, iterations;
+  std::vector<double> us, volume, halfspaces, points, iterations, crop, sep, mvie, reduce, newton;
   int failures = 0, violations = 0, seed_outside = 0, cap_exceeded = 0;
 };
 
@@ -112,6 +112,11 @@ Figures run(const PolytopeOptions& opt, const PointGrid& grid, const std::vector
     f.halfspaces.push_back(P.size());
     f.points.push_back(static_cast<double>(sum.points_in_box));
     f.iterations.push_back(sum.iterations_used);
+    f.crop.push_back(sum.crop_us);
+    f.sep.push_back(sum.separation_us);
+    f.mvie.push_back(sum.mvie_us);
+    f.reduce.push_back(sum.reduce_us);
+    f.newton.push_back(sum.mvie_solves > 0 ? static_cast<double>(sum.mvie_newton_steps) / sum.mvie_solves : 0.0);
     f.cap_exceeded += sum.cap_exceeded ? 1 : 0;
     if (check) {
       f.violations += violations(P, grid, opt.box_half_extent, opt.inflation_radius, &scratch);
@@ -150,18 +155,28 @@ void write_dump(const std::string& dir, const std::string& tag, const std::vecto
 int main(int argc, char** argv) {
   std::string dump;
   int n_seeds = 200;
+  PolytopeOptions fast;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--dump" && i + 1 < argc) {
       dump = argv[++i];
+    } else if (a == "--iterations" && i + 1 < argc) {  // default variant overrides (experiments)
+      fast.max_iterations = std::atoi(argv[++i]);
+    } else if (a == "--convergence" && i + 1 < argc) {
+      fast.convergence_tolerance = std::atof(argv[++i]);
+    } else if (a == "--thin") {
+      fast.initial_ellipsoid = InitialEllipsoid::kThin;
     } else if (a == "--seeds" && i + 1 < argc) {
       n_seeds = std::max(1, std::atoi(argv[++i]));
     } else {
-      std::fprintf(stderr, "usage: %s [--seeds N] [--dump DIR]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--seeds N] [--dump DIR] [--iterations N] [--convergence X] [--thin]\n", argv[0]);
       return 2;
     }
   }
-  const PolytopeOptions fast;
+  if (const std::string err = fast.validate(); !err.empty()) {
+    std::fprintf(stderr, "bad options: %s\n", err.c_str());
+    return 2;
+  }
   const PolytopeOptions firi = PolytopeOptions::firi_reference(4);
   const size_t sizes[] = {64000, 128000, 268000};
   const char* tags[] = {"64k", "128k", "268k"};
@@ -195,12 +210,16 @@ int main(int argc, char** argv) {
         "violations %d, seed outside %d, cap exceeded %d\n"
         "  firi4:   median %.1f us, p95 %.1f us, volume %.2f m3, %.1f halfspaces, failures %d, violations %d, "
         "seed outside %d\n"
-        "  volume default / firi4: mean %.3f, min %.3f\n",
+        "  volume default / firi4: mean %.3f, min %.3f\n"
+        "  stage medians us (default | firi4): crop %.1f | %.1f, separation %.1f | %.1f, mvie %.1f | %.1f "
+        "(%.1f | %.1f Newton steps per solve), reduce %.1f | %.1f\n",
         tags[k], forest.points.size(), forest.trees, grid_ms, seeds.size(), mean(ff.points), percentile(ff.us, 0.5),
         percentile(ff.us, 0.95), mean(ff.volume), mean(ff.halfspaces), mean(ff.iterations), ff.failures,
         ff.violations, ff.seed_outside, ff.cap_exceeded, percentile(fr.us, 0.5), percentile(fr.us, 0.95),
         mean(fr.volume), mean(fr.halfspaces), fr.failures, fr.violations, fr.seed_outside, mean(rk),
-        rk.empty() ? 0.0 : *std::min_element(rk.begin(), rk.end()));
+        rk.empty() ? 0.0 : *std::min_element(rk.begin(), rk.end()), percentile(ff.crop, 0.5), percentile(fr.crop, 0.5),
+        percentile(ff.sep, 0.5), percentile(fr.sep, 0.5), percentile(ff.mvie, 0.5), percentile(fr.mvie, 0.5),
+        mean(ff.newton), mean(fr.newton), percentile(ff.reduce, 0.5), percentile(fr.reduce, 0.5));
     char buf[512];
     std::snprintf(buf, sizeof(buf),
                   "\"polytope_us_median_%s\": %.2f, \"polytope_us_p95_%s\": %.2f, \"volume_m3_mean_%s\": %.3f, "

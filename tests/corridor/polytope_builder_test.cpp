@@ -96,6 +96,7 @@ TEST(PolytopeBuilder, GridAndRawCloudGiveTheSamePolytope) {
 TEST(PolytopeBuilder, NoPointsGivesTheShrunkBox) {
   PolytopeOptions o;
   o.final_mvie = true;
+  o.mvie_tolerance = 1e-3;
   PolytopeBuilder builder(o);
   Polytope P;
   PolytopeSummary s;

@@ -73,11 +73,11 @@ MvieSummary solve_mvie(const HalfspaceNormals& A, const Eigen::VectorXd& b, cons
   if (m == 0 || b.size() != m || !x.allFinite() || !A.allFinite() || !b.allFinite()) return sum;
   // Constraints are scale-free in t only when the rows have unit norm; the gap bound m / t
   // holds for any rows.
-  double t = static_cast<double>(m);
+  double t = options.initial_barrier_weight * static_cast<double>(m);
   double f = barrier_value(A, b, x, t);
   if (!std::isfinite(f)) return sum;
 
-  const double centring_tol = 1e-3;  // lambda^2 / 2 in barrier units
+  const double loose_centring = options.centring_tolerance;
   Vec9 grad;
   Mat9 hess;
   bool done = false;
@@ -114,7 +114,10 @@ MvieSummary solve_mvie(const HalfspaceNormals& A, const Eigen::VectorXd& b, cons
       const Vec9 step = ldlt.solve(-grad);
       if (!step.allFinite()) break;
       lambda2 = -grad.dot(step);
-      if (lambda2 / 2 <= centring_tol) break;
+      // Intermediate rounds only need rough centring (long-step method); the last one
+      // is centred until its gap bound is met.
+      const bool last_round = (m + 2e-3) / t <= options.tolerance;
+      if (lambda2 / 2 <= (last_round ? 1e-3 : loose_centring)) break;
       double alpha = 1.0;
       double f_new = barrier_value(A, b, x + step, t);
       while ((!std::isfinite(f_new) || f_new > f - 0.1 * alpha * lambda2) && alpha > 1e-10) {

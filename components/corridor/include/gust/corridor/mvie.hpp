@@ -5,8 +5,10 @@
 // -log det L = -sum log L_jj under those second-order-cone constraints with a log-barrier
 // interior-point method: damped Newton steps on t * (-log det L) - sum log s_i over the 9
 // unknowns (d and the 6 entries of L), t raised by `barrier_growth` per outer round until
-// the duality gap m / t plus the centring error is below `tolerance` (log-det units, i.e.
-// relative volume). Starting point: any ellipsoid strictly inside.
+// the duality gap bound (m + lambda^2) / t is below `tolerance` (log-det units, i.e.
+// relative volume; m / t is the exact gap at a central point, the dual point being
+// 1 / (t s_i)). Starting point: any ellipsoid strictly inside. About 10 Newton steps of
+// O(81 m) each for a 1 % gap.
 #pragma once
 
 #include <string>
@@ -17,8 +19,13 @@ namespace gust::corridor {
 
 struct MvieOptions {
   double tolerance = 1e-3;     // bound on log det L* - log det L (0.001 = 0.1 % volume)
-  double barrier_growth = 12;  // t multiplier per outer round
-  int max_newton_steps = 120;  // over all rounds
+  double barrier_growth = 20;          // t multiplier per outer round
+  int max_newton_steps = 120;          // over all rounds
+  double initial_barrier_weight = 1.0;  // t0 / m
+  // Newton decrement lambda^2 / 2 that ends centring in the rounds before the last (a
+  // long-step method: rough centring there costs nothing in the result); the last round
+  // centres to 1e-3.
+  double centring_tolerance = 0.5;
 };
 
 enum class MvieTermination {

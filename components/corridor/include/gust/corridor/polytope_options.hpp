@@ -8,7 +8,7 @@
 //     max_iterations: 3
 //     convergence_tolerance: 0.02
 //     seed_margin: 0.02             # m
-//     mvie_tolerance: 0.001
+//     mvie_tolerance: 0.01
 //     initial_ellipsoid: clearance  # or "thin"
 //     final_mvie: false
 //   seed_length: 1.0                # CorridorOptions::load(root)
@@ -56,9 +56,10 @@ struct PolytopeOptions {
   // m, every halfspace keeps the seed segment at least min(seed_margin, half the free
   // clearance) inside. Key `seed_margin`, in [0.001, 1] (> 0: the MVIE needs an interior).
   double seed_margin = 0.02;
-  // Optimality gap of the MVIE in log-det units (0.001 = 0.1 % volume). Key
+  // Optimality gap of the MVIE in log-det units (0.01 = 1 % volume; the ellipsoid only
+  // steers the next separation, so a tight gap buys no polytope volume). Key
   // `mvie_tolerance`, in [1e-6, 0.1].
-  double mvie_tolerance = 1e-3;
+  double mvie_tolerance = 1e-2;
   // Key `initial_ellipsoid`: "clearance" | "thin".
   InitialEllipsoid initial_ellipsoid = InitialEllipsoid::kClearance;
   // true: solve the MVIE of the final polytope for Polytope::ellipsoid even when the
