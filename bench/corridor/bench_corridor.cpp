@@ -1,7 +1,9 @@
 // gust_bench_corridor: one polytope per seed segment on seeded forest clouds of 64k, 128k
 // and 268k points, default options against a 4-iteration FIRI-style reference run
 // (PolytopeOptions::firi_reference(4)) on exactly the same inputs. Times include the crop
-// from the PointGrid. Every polytope is checked: seed inside, no inflated point inside.
+// from the PointGrid; each seed is timed kRepeats times and the fastest run counts (the
+// bench shares its cores). Every polytope is checked: seed inside, no inflated point
+// inside. Also: a whole corridor along a free lane through a forest of each size.
 //
 //   gust_bench_corridor [--seeds N] [--dump DIR]
 // --dump DIR writes cloud_<size>.xyz (x y z per line) and seeds_<size>.csv (seed segment,
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "gust/corridor/convex_polyhedron.hpp"
+#include "gust/corridor/corridor_builder.hpp"
 #include "gust/corridor/point_grid.hpp"
 #include "gust/corridor/polytope_builder.hpp"
 #include "gust/corridor/synthetic_forest.hpp"
@@ -71,6 +74,8 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
+constexpr int kRepeats = 3;
+
 struct Figures {
   std::vector<double> us, volume, halfspaces, points, iterations, crop, sep, mvie, reduce, newton;
   int failures = 0, violations = 0, seed_outside = 0, cap_exceeded = 0;
@@ -100,9 +105,14 @@ Figures run(const PolytopeOptions& opt, const PointGrid& grid, const std::vector
   for (size_t i = 0; i < std::min<size_t>(seeds.size(), 20); ++i) builder.build(grid, seeds[i].s, seeds[i].e, &P, &sum);
   std::vector<Eigen::Vector3d> scratch;
   for (const Seed& sd : seeds) {
-    const auto t0 = Clock::now();
-    const bool ok = builder.build(grid, sd.s, sd.e, &P, &sum);
-    const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+    // Best of kRepeats: the machine is shared, and a preempted run measures the scheduler.
+    double us = 1e300;
+    bool ok = false;
+    for (int rep = 0; rep < kRepeats; ++rep) {
+      const auto t0 = Clock::now();
+      ok = builder.build(grid, sd.s, sd.e, &P, &sum);
+      us = std::min(us, std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    }
     if (!ok) {
       ++f.failures;
       continue;
@@ -123,6 +133,41 @@ Figures run(const PolytopeOptions& opt, const PointGrid& grid, const std::vector
       if (!P.contains(sd.s, 0.0) || !P.contains(sd.e, 0.0)) ++f.seed_outside;
     }
   }
+  return f;
+}
+
+struct CorridorFigures {
+  double ms = 0, length = 0;
+  int polytopes = 0;
+  bool ok = false;
+  std::string message;
+};
+
+// A wavy 40 m lane at 0.1 m sample spacing through a forest of the same size class.
+CorridorFigures corridor_run(size_t points, uint64_t seed) {
+  std::vector<Eigen::Vector3d> lane;
+  for (double x = 2.0; x <= 38.0 + 1e-9; x += 0.1)
+    lane.emplace_back(x, 20.0 + 4.0 * std::sin(x / 5.0), 1.5 + 0.3 * std::sin(x / 3.0));
+  ForestOptions fo;
+  fo.seed = seed;
+  fo.target_points = points;
+  fo.lane = lane;
+  fo.lane_clearance = 0.8;
+  const Forest forest = make_forest(fo);
+  const PointGrid grid(forest.points, CorridorOptions{}.grid_cell);
+  CorridorBuilder builder{CorridorOptions{}};
+  CorridorFigures f;
+  f.ms = 1e300;
+  Corridor c;
+  CorridorSummary sum;
+  for (int rep = 0; rep < kRepeats; ++rep) {
+    const auto t0 = Clock::now();
+    f.ok = builder.build(lane, grid, &c, &sum);
+    f.ms = std::min(f.ms, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  f.polytopes = sum.polytopes;
+  f.length = sum.path_length_m;
+  f.message = sum.message;
   return f;
 }
 
@@ -220,14 +265,18 @@ int main(int argc, char** argv) {
         rk.empty() ? 0.0 : *std::min_element(rk.begin(), rk.end()), percentile(ff.crop, 0.5), percentile(fr.crop, 0.5),
         percentile(ff.sep, 0.5), percentile(fr.sep, 0.5), percentile(ff.mvie, 0.5), percentile(fr.mvie, 0.5),
         mean(ff.newton), mean(fr.newton), percentile(ff.reduce, 0.5), percentile(fr.reduce, 0.5));
-    char buf[512];
+    const CorridorFigures cf = corridor_run(sizes[k], 31 + static_cast<uint64_t>(k));
+    std::printf("  corridor: %s, %.1f m lane, %d polytopes, %.2f ms\n", cf.message.c_str(), cf.length, cf.polytopes,
+                cf.ms);
+    char buf[768];
     std::snprintf(buf, sizeof(buf),
                   "\"polytope_us_median_%s\": %.2f, \"polytope_us_p95_%s\": %.2f, \"volume_m3_mean_%s\": %.3f, "
                   "\"halfspaces_mean_%s\": %.2f, \"firi4_polytope_us_median_%s\": %.2f, "
-                  "\"firi4_volume_m3_mean_%s\": %.3f, \"points_in_box_mean_%s\": %.0f, ",
+                  "\"firi4_volume_m3_mean_%s\": %.3f, \"points_in_box_mean_%s\": %.0f, "
+                  "\"corridor_ms_%s\": %.3f, \"corridor_polytopes_%s\": %d, ",
                   tags[k], percentile(ff.us, 0.5), tags[k], percentile(ff.us, 0.95), tags[k], mean(ff.volume),
                   tags[k], mean(ff.halfspaces), tags[k], percentile(fr.us, 0.5), tags[k], mean(fr.volume), tags[k],
-                  mean(ff.points));
+                  mean(ff.points), tags[k], cf.ok ? cf.ms : -1.0, tags[k], cf.polytopes);
     per_size += buf;
     for (const auto& pair : {std::make_pair(&all_fast, &ff), std::make_pair(&all_firi, &fr)}) {
       Figures& dst = *pair.first;
