@@ -1,0 +1,8 @@
+# NMPC algorithm layer (no DDS): quadrotor model with RK4 sensitivities, the structured
+# interior-point QP solver, the forward-reachable-set safe ellipsoids and the SQP-RTI
+# solver. Eigen + gust_core only.
+add_library(gust_nmpc_lib
+  src/model.cpp
+)
+target_include_directories(gust_nmpc_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(gust_nmpc_lib PUBLIC gust_core Eigen3::Eigen PRIVATE gust_warnings)

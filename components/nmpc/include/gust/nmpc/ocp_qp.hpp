@@ -1,0 +1,681 @@
+// Optimal-control QP with stage-wise structure and its primal-dual interior-point solver.
+//
+// Problem (x_0 given, k = 0..N; stage N has no input):
+//   min  sum_k  1/2 x'Qx + u'Sx + 1/2 u'Ru + q'x + r'u
+//              + sum rho_x (s_xl + s_xu) + sum rho_c s_c                 (exact L1 penalties)
+//   s.t. x_{k+1} = A x_k + B u_k + b                                      k < N
+//        u_lower <= u_k <= u_upper                                        hard, k < N
+//        x_lower - s_xl <= x_k <= x_upper + s_xu,  s >= 0                 soft, k >= 1
+//        C x_k + D u_k <= d + s_c,  s_c >= 0                              soft, rows 0..nc-1
+// Infinite bounds are absent constraints. The general rows of stage 0 act on u_0 only
+// (x_0 is data); those of stage N on x_N only.
+//
+// Solver: Mehrotra predictor-corrector interior point. Each iteration condenses the
+// inequality multipliers and L1 slacks into diagonal/rank-one terms of the stage
+// Hessians and solves the Newton system with one backward Riccati factorisation over
+// the horizon, reused for the predictor and the corrector right-hand sides (the scheme
+// of HPIPM). Every size is a template constant: no heap allocation in solve().
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+
+namespace gust::nmpc {
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+template <int NX, int NU, int NC, int N>
+struct OcpQp {
+  static constexpr int kNx = NX, kNu = NU, kNc = NC, kHorizon = N;
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecU = Eigen::Matrix<double, NU, 1>;
+  using VecC = Eigen::Matrix<double, NC, 1>;
+  struct Stage {
+    Eigen::Matrix<double, NX, NX> A = Eigen::Matrix<double, NX, NX>::Zero();
+    Eigen::Matrix<double, NX, NU> B = Eigen::Matrix<double, NX, NU>::Zero();
+    VecX b = VecX::Zero();
+    Eigen::Matrix<double, NX, NX> Q = Eigen::Matrix<double, NX, NX>::Zero();
+    Eigen::Matrix<double, NU, NX> S = Eigen::Matrix<double, NU, NX>::Zero();
+    Eigen::Matrix<double, NU, NU> R = Eigen::Matrix<double, NU, NU>::Identity();
+    VecX q = VecX::Zero();
+    VecU r = VecU::Zero();
+    VecU u_lower = VecU::Constant(-kInf), u_upper = VecU::Constant(kInf);
+    VecX x_lower = VecX::Constant(-kInf), x_upper = VecX::Constant(kInf);
+    VecX x_weight = VecX::Constant(1e3);  // rho_x per state, > 0
+    Eigen::Matrix<double, NC, NX> C = Eigen::Matrix<double, NC, NX>::Zero();
+    Eigen::Matrix<double, NC, NU> D = Eigen::Matrix<double, NC, NU>::Zero();
+    VecC d = VecC::Zero();
+    VecC d_weight = VecC::Constant(1e3);  // rho_c per row, > 0
+    int nc = 0;                           // rows in use, <= NC
+  };
+  VecX x0 = VecX::Zero();
+  std::array<Stage, N + 1> stage;
+};
+
+template <int NX, int NU, int NC, int N>
+struct OcpQpSolution {
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecU = Eigen::Matrix<double, NU, 1>;
+  using VecC = Eigen::Matrix<double, NC, 1>;
+  std::array<VecX, N + 1> x;
+  std::array<VecU, N + 1> u;    // u[N] unused (zero)
+  std::array<VecX, N + 1> pi;   // pi[k]: multiplier of x_k = A x_{k-1} + ..., k >= 1
+  // Inequality multipliers (>= 0) and the L1 slacks.
+  std::array<VecU, N + 1> lam_u_lower, lam_u_upper;
+  std::array<VecX, N + 1> lam_x_lower, lam_x_upper, slack_x_lower, slack_x_upper;
+  std::array<VecC, N + 1> lam_c, slack_c;
+  double objective = 0;  // including the L1 penalties
+  void set_zero() {
+    for (int k = 0; k <= N; ++k) {
+      x[k].setZero(); u[k].setZero(); pi[k].setZero();
+      lam_u_lower[k].setZero(); lam_u_upper[k].setZero();
+      lam_x_lower[k].setZero(); lam_x_upper[k].setZero();
+      slack_x_lower[k].setZero(); slack_x_upper[k].setZero();
+      lam_c[k].setZero(); slack_c[k].setZero();
+    }
+  }
+};
+
+struct QpOptions {
+  int max_iterations = 50;
+  double tol_stationarity = 1e-8;   // inf-norm of the Lagrangian gradient
+  double tol_equality = 1e-8;       // dynamics and inequality-slack residuals
+  double tol_complementarity = 1e-8;  // mean complementarity mu
+  double step_fraction = 0.995;     // fraction to the boundary
+  double initial_slack = 1.0;       // lower bound of the initial constraint margins
+  double initial_mu = 1.0;          // initial lam * t of the hard rows
+  double soft_multiplier_fraction = 0.5;  // initial lam / rho of the soft rows
+  double acceptable_factor = 100.0;  // see QpTermination::kAcceptable
+};
+
+// kAcceptable: the tolerances could not be reached (round-off at extreme barrier
+// weights, or the iteration limit) but the last iterate meets them relaxed by
+// QpOptions::acceptable_factor.
+enum class QpTermination { kConverged, kAcceptable, kMaxIterations, kNumericalFailure };
+
+inline const char* to_string(QpTermination t) {
+  switch (t) {
+    case QpTermination::kConverged: return "converged";
+    case QpTermination::kAcceptable: return "acceptable";
+    case QpTermination::kMaxIterations: return "max_iterations";
+    case QpTermination::kNumericalFailure: return "numerical_failure";
+  }
+  return "?";
+}
+
+struct QpSummary {
+  QpTermination termination = QpTermination::kMaxIterations;
+  int iterations = 0;
+  int max_iterations = 0;
+  double stationarity = 0, equality = 0, complementarity = 0;  // final residuals
+  bool usable() const {
+    return termination == QpTermination::kConverged || termination == QpTermination::kAcceptable;
+  }
+};
+
+// KKT residuals of a primal-dual point (slacks implied by the primal point).
+struct QpKktResidual {
+  double stationarity = 0;     // inf-norm of the Lagrangian gradient (x, u, slacks)
+  double equality = 0;         // inf-norm of the dynamics defects
+  double inequality = 0;       // worst hard-constraint violation
+  double complementarity = 0;  // max of lambda * margin, and multiplier sign violations
+  double max() const { return std::max({stationarity, equality, inequality, complementarity}); }
+};
+
+template <int NX, int NU, int NC, int N>
+class OcpQpSolver {
+ public:
+  using Qp = OcpQp<NX, NU, NC, N>;
+  using Solution = OcpQpSolution<NX, NU, NC, N>;
+  static constexpr int kNz = NX + NU;
+  static constexpr int kMaxRows = 2 * kNz + NC;
+
+  explicit OcpQpSolver(const QpOptions& options = {}) : options_(options), ws_(new Workspace) {}
+  void set_options(const QpOptions& o) { options_ = o; }
+  const QpOptions& options() const { return options_; }
+
+  // Solves qp into *sol (overwritten). No allocation.
+  QpSummary solve(const Qp& qp, Solution* sol);
+
+  // Residuals of (sol) for qp: slacks of the soft rows are taken as max(0, violation),
+  // so a primal-dual point alone (e.g. the previous SQP multipliers) can be judged.
+  static QpKktResidual kkt_residual(const Qp& qp, const Solution& sol);
+
+ private:
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecU = Eigen::Matrix<double, NU, 1>;
+  using VecR = Eigen::Matrix<double, kMaxRows, 1>;
+  using MatXX = Eigen::Matrix<double, NX, NX>;
+  using MatUX = Eigen::Matrix<double, NU, NX>;
+  using MatUU = Eigen::Matrix<double, NU, NU>;
+
+  struct StageWork {
+    // Rows: first nb box rows (variable index idx, sign), then the general rows.
+    int nb = 0, nrow = 0;
+    std::array<int, 2 * kNz> idx{};
+    std::array<double, 2 * kNz> sign{};
+    VecR h, rho;  // bound; L1 weight (0 = hard)
+    VecR t, lam, s, lam2;
+    VecR r_g, r_s, w1, w2, weff, reff, rho1, rho2;
+    VecR dt, dlam, ds, dlam2, dt_aff, dlam_aff, ds_aff, dlam2_aff;
+    VecX dx, grad_x, rx;  // step, LQ gradient, stationarity residual (without pi)
+    VecU du, grad_u, ru;
+    VecX pi_new;
+    MatXX Qt, P;  // modified Hessian; P: cost-to-go Hessian at this stage
+    MatUX St, Se, K;
+    MatUU Rt;
+    Eigen::LLT<MatUU> chol;
+    VecX p;
+    VecU kff;
+  };
+  struct Workspace {
+    std::array<StageWork, N + 1> st;
+  };
+
+  double row_value(const Qp& qp, int k, int i, const VecX& x, const VecU& u) const;
+  void setup_rows(const Qp& qp, Solution* sol);
+  void factorize(const Qp& qp);
+  void solve_newton(const Qp& qp, const Solution& sol);
+  void row_deltas(const Qp& qp, bool affine);
+  double max_step() const;
+  void write_multipliers(const Qp& qp, Solution* sol) const;
+
+  QpOptions options_;
+  std::unique_ptr<Workspace> ws_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Implementation.
+
+template <int NX, int NU, int NC, int N>
+double OcpQpSolver<NX, NU, NC, N>::row_value(const Qp& qp, int k, int i, const VecX& x,
+                                             const VecU& u) const {
+  const StageWork& w = ws_->st[k];
+  if (i < w.nb) {
+    const int j = w.idx[i];
+    return w.sign[i] * (j < NX ? x[j] : u[j - NX]);
+  }
+  const int c = i - w.nb;
+  const auto& s = qp.stage[k];
+  double v = s.C.row(c).dot(x);
+  if (k < N) v += s.D.row(c).dot(u);
+  return v;
+}
+
+template <int NX, int NU, int NC, int N>
+void OcpQpSolver<NX, NU, NC, N>::setup_rows(const Qp& qp, Solution* sol) {
+  for (int k = 0; k <= N; ++k) {
+    StageWork& w = ws_->st[k];
+    const auto& s = qp.stage[k];
+    w.nb = 0;
+    auto add_box = [&](int j, double sign, double bound, double rho) {
+      if (!std::isfinite(bound)) return;
+      w.idx[w.nb] = j;
+      w.sign[w.nb] = sign;
+      w.h[w.nb] = sign * bound;
+      w.rho[w.nb] = rho;
+      ++w.nb;
+    };
+    if (k >= 1)
+      for (int j = 0; j < NX; ++j) {
+        add_box(j, -1.0, s.x_lower[j], s.x_weight[j]);
+        add_box(j, 1.0, s.x_upper[j], s.x_weight[j]);
+      }
+    if (k < N)
+      for (int j = 0; j < NU; ++j) {
+        add_box(NX + j, -1.0, s.u_lower[j], 0.0);
+        add_box(NX + j, 1.0, s.u_upper[j], 0.0);
+      }
+    w.nrow = w.nb + s.nc;
+    for (int c = 0; c < s.nc; ++c) {
+      w.h[w.nb + c] = s.d[c];
+      w.rho[w.nb + c] = s.d_weight[c];
+    }
+    const double t0 = options_.initial_slack;
+    for (int i = 0; i < w.nrow; ++i) {
+      const double v = row_value(qp, k, i, sol->x[k], sol->u[k]);
+      if (w.rho[i] > 0) {
+        w.s[i] = std::max(v - w.h[i], 0.0) + t0;
+        w.t[i] = w.h[i] + w.s[i] - v;
+        w.lam[i] = options_.soft_multiplier_fraction * w.rho[i];
+        w.lam2[i] = w.rho[i] - w.lam[i];
+      } else {
+        w.s[i] = 0;
+        w.lam2[i] = 0;
+        w.t[i] = std::max(w.h[i] - v, t0);
+        w.lam[i] = options_.initial_mu / w.t[i];
+      }
+    }
+  }
+}
+
+template <int NX, int NU, int NC, int N>
+void OcpQpSolver<NX, NU, NC, N>::factorize(const Qp& qp) {
+  // Modified Hessians, then the backward Riccati recursion on them.
+  for (int k = 0; k <= N; ++k) {
+    StageWork& w = ws_->st[k];
+    const auto& s = qp.stage[k];
+    w.Qt = s.Q;
+    w.St = s.S;
+    w.Rt = s.R;
+    for (int i = 0; i < w.nb; ++i) {
+      const int j = w.idx[i];
+      if (j < NX) w.Qt(j, j) += w.weff[i];
+      else w.Rt(j - NX, j - NX) += w.weff[i];
+    }
+    for (int c = 0; c < s.nc; ++c) {
+      const double we = w.weff[w.nb + c];
+      const auto cx = s.C.row(c);
+      w.Qt.noalias() += (we * cx.transpose()) * cx;
+      if (k < N) {
+        const auto dx = s.D.row(c);
+        w.St.noalias() += (we * dx.transpose()) * cx;
+        w.Rt.noalias() += (we * dx.transpose()) * dx;
+      }
+    }
+  }
+  ws_->st[N].P = ws_->st[N].Qt;
+  for (int k = N - 1; k >= 0; --k) {
+    StageWork& w = ws_->st[k];
+    const StageWork& nx = ws_->st[k + 1];
+    const auto& s = qp.stage[k];
+    const Eigen::Matrix<double, NX, NU> pb = nx.P * s.B;
+    const MatXX pa = nx.P * s.A;
+    const MatUU re = w.Rt + s.B.transpose() * pb;
+    w.Se = w.St + s.B.transpose() * pa;
+    w.chol.compute(re);
+    w.K = -w.chol.solve(w.Se);
+    if (k > 0) {
+      w.P = w.Qt + s.A.transpose() * pa + w.Se.transpose() * w.K;
+      w.P = 0.5 * (w.P + w.P.transpose()).eval();
+    }
+  }
+}
+
+template <int NX, int NU, int NC, int N>
+void OcpQpSolver<NX, NU, NC, N>::solve_newton(const Qp& qp, const Solution& sol) {
+  // LQ gradients: stationarity without the pi terms plus the condensed row terms.
+  for (int k = 0; k <= N; ++k) {
+    StageWork& w = ws_->st[k];
+    const auto& s = qp.stage[k];
+    w.grad_x = w.rx;
+    w.grad_u = w.ru;
+    for (int i = 0; i < w.nb; ++i) {
+      const int j = w.idx[i];
+      if (j < NX) w.grad_x[j] += w.sign[i] * w.reff[i];
+      else w.grad_u[j - NX] += w.sign[i] * w.reff[i];
+    }
+    for (int c = 0; c < s.nc; ++c) {
+      const double re = w.reff[w.nb + c];
+      w.grad_x.noalias() += re * s.C.row(c).transpose();
+      if (k < N) w.grad_u.noalias() += re * s.D.row(c).transpose();
+    }
+  }
+  // Backward vector pass.
+  ws_->st[N].p = ws_->st[N].grad_x;
+  for (int k = N - 1; k >= 0; --k) {
+    StageWork& w = ws_->st[k];
+    const StageWork& nx = ws_->st[k + 1];
+    const auto& s = qp.stage[k];
+    // Dynamics residual of the current point: x_{k+1} - (A x + B u + b) = -defect.
+    const VecX defect = s.A * sol.x[k] + s.B * sol.u[k] + s.b - sol.x[k + 1];
+    const VecX ppb = nx.P * defect + nx.p;
+    w.kff = -w.chol.solve(w.grad_u + s.B.transpose() * ppb);
+    if (k > 0) w.p = w.grad_x + s.A.transpose() * ppb + w.Se.transpose() * w.kff;
+  }
+  // Forward pass.
+  ws_->st[0].dx.setZero();
+  for (int k = 0; k < N; ++k) {
+    StageWork& w = ws_->st[k];
+    StageWork& nx = ws_->st[k + 1];
+    const auto& s = qp.stage[k];
+    w.du = w.K * w.dx + w.kff;
+    const VecX defect = s.A * sol.x[k] + s.B * sol.u[k] + s.b - sol.x[k + 1];
+    nx.dx = s.A * w.dx + s.B * w.du + defect;
+    nx.pi_new = nx.P * nx.dx + nx.p;
+  }
+  ws_->st[N].du.setZero();
+}
+
+template <int NX, int NU, int NC, int N>
+void OcpQpSolver<NX, NU, NC, N>::row_deltas(const Qp& qp, bool affine) {
+  for (int k = 0; k <= N; ++k) {
+    StageWork& w = ws_->st[k];
+    for (int i = 0; i < w.nrow; ++i) {
+      const double gd = row_value(qp, k, i, w.dx, w.du);
+      if (w.rho[i] > 0) {
+        const double ds = (w.rho1[i] + w.rho2[i] - w.r_s[i] + w.w1[i] * gd) / (w.w1[i] + w.w2[i]);
+        w.ds[i] = ds;
+        w.dlam[i] = w.rho1[i] + w.w1[i] * (gd - ds);
+        w.dlam2[i] = w.rho2[i] - w.w2[i] * ds;
+        w.dt[i] = -w.r_g[i] - gd + ds;
+      } else {
+        w.ds[i] = 0;
+        w.dlam2[i] = 0;
+        w.dlam[i] = w.rho1[i] + w.w1[i] * gd;
+        w.dt[i] = -w.r_g[i] - gd;
+      }
+    }
+    if (affine) {
+      w.dt_aff = w.dt;
+      w.dlam_aff = w.dlam;
+      w.ds_aff = w.ds;
+      w.dlam2_aff = w.dlam2;
+    }
+  }
+}
+
+template <int NX, int NU, int NC, int N>
+double OcpQpSolver<NX, NU, NC, N>::max_step() const {
+  double a = kInf;  // largest step keeping every pair positive (uncapped)
+  auto limit = [&a](double v, double dv) {
+    if (dv < 0) a = std::min(a, -v / dv);
+  };
+  for (int k = 0; k <= N; ++k) {
+    const StageWork& w = ws_->st[k];
+    for (int i = 0; i < w.nrow; ++i) {
+      limit(w.t[i], w.dt[i]);
+      limit(w.lam[i], w.dlam[i]);
+      if (w.rho[i] > 0) {
+        limit(w.s[i], w.ds[i]);
+        limit(w.lam2[i], w.dlam2[i]);
+      }
+    }
+  }
+  return a;
+}
+
+template <int NX, int NU, int NC, int N>
+void OcpQpSolver<NX, NU, NC, N>::write_multipliers(const Qp& qp, Solution* sol) const {
+  sol->objective = 0;
+  for (int k = 0; k <= N; ++k) {
+    const StageWork& w = ws_->st[k];
+    const auto& s = qp.stage[k];
+    sol->lam_u_lower[k].setZero(); sol->lam_u_upper[k].setZero();
+    sol->lam_x_lower[k].setZero(); sol->lam_x_upper[k].setZero();
+    sol->slack_x_lower[k].setZero(); sol->slack_x_upper[k].setZero();
+    sol->lam_c[k].setZero(); sol->slack_c[k].setZero();
+    for (int i = 0; i < w.nb; ++i) {
+      const int j = w.idx[i];
+      const bool upper = w.sign[i] > 0;
+      if (j < NX) {
+        (upper ? sol->lam_x_upper[k] : sol->lam_x_lower[k])[j] = w.lam[i];
+        (upper ? sol->slack_x_upper[k] : sol->slack_x_lower[k])[j] = w.s[i];
+      } else {
+        (upper ? sol->lam_u_upper[k] : sol->lam_u_lower[k])[j - NX] = w.lam[i];
+      }
+      sol->objective += w.rho[i] * w.s[i];
+    }
+    for (int c = 0; c < s.nc; ++c) {
+      sol->lam_c[k][c] = w.lam[w.nb + c];
+      sol->slack_c[k][c] = w.s[w.nb + c];
+      sol->objective += w.rho[w.nb + c] * w.s[w.nb + c];
+    }
+    const auto& x = sol->x[k];
+    sol->objective += 0.5 * x.dot(s.Q * x) + s.q.dot(x);
+    if (k < N) {
+      const auto& u = sol->u[k];
+      sol->objective += 0.5 * u.dot(s.R * u) + u.dot(s.S * x) + s.r.dot(u);
+    }
+  }
+}
+
+template <int NX, int NU, int NC, int N>
+QpSummary OcpQpSolver<NX, NU, NC, N>::solve(const Qp& qp, Solution* sol) {
+  QpSummary summary;
+  summary.max_iterations = options_.max_iterations;
+  // Start: x_0 = x0, the rest zero (an infeasible start; the dynamics residual is
+  // removed by the first full Newton step).
+  sol->set_zero();
+  sol->x[0] = qp.x0;
+  setup_rows(qp, sol);
+  // Complementarity pairs: one per row, two per soft row.
+  int pairs = 0;
+  for (int k = 0; k <= N; ++k)
+    for (int i = 0; i < ws_->st[k].nrow; ++i) pairs += ws_->st[k].rho[i] > 0 ? 2 : 1;
+  const double mtot = std::max(1, pairs);
+
+  for (int it = 0;; ++it) {
+    // Residuals at the current point.
+    double res_stat = 0, res_eq = 0, mu = 0;
+    for (int k = 0; k <= N; ++k) {
+      StageWork& w = ws_->st[k];
+      const auto& s = qp.stage[k];
+      const VecX& x = sol->x[k];
+      const VecU& u = sol->u[k];
+      w.rx = s.Q * x + s.q;
+      w.ru.setZero();
+      if (k < N) {
+        w.rx.noalias() += s.S.transpose() * u;
+        w.ru = s.S * x + s.R * u + s.r;
+      }
+      for (int i = 0; i < w.nrow; ++i) {
+        const double v = row_value(qp, k, i, x, u);
+        w.r_g[i] = v - w.s[i] + w.t[i] - w.h[i];
+        res_eq = std::max(res_eq, std::abs(w.r_g[i]));
+        mu += w.lam[i] * w.t[i];
+        if (w.rho[i] > 0) {
+          w.r_s[i] = w.rho[i] - w.lam[i] - w.lam2[i];
+          res_stat = std::max(res_stat, std::abs(w.r_s[i]));
+          mu += w.lam2[i] * w.s[i];
+        } else {
+          w.r_s[i] = 0;
+        }
+        if (i < w.nb) {
+          const int j = w.idx[i];
+          if (j < NX) w.rx[j] += w.sign[i] * w.lam[i];
+          else w.ru[j - NX] += w.sign[i] * w.lam[i];
+        } else {
+          const int c = i - w.nb;
+          w.rx.noalias() += w.lam[i] * s.C.row(c).transpose();
+          if (k < N) w.ru.noalias() += w.lam[i] * s.D.row(c).transpose();
+        }
+      }
+      if (k >= 1) {
+        VecX full = w.rx - sol->pi[k];
+        if (k < N) full.noalias() += s.A.transpose() * sol->pi[k + 1];
+        res_stat = std::max(res_stat, full.template lpNorm<Eigen::Infinity>());
+      }
+      if (k < N) {
+        VecU full = w.ru + s.B.transpose() * sol->pi[k + 1];
+        res_stat = std::max(res_stat, full.template lpNorm<Eigen::Infinity>());
+        const VecX defect = s.A * x + s.B * u + s.b - sol->x[k + 1];
+        res_eq = std::max(res_eq, defect.template lpNorm<Eigen::Infinity>());
+      }
+    }
+    mu /= mtot;
+    summary.iterations = it;
+    summary.stationarity = res_stat;
+    summary.equality = res_eq;
+    summary.complementarity = mu;
+    if (!std::isfinite(res_stat) || !std::isfinite(res_eq) || !std::isfinite(mu)) {
+      summary.termination = QpTermination::kNumericalFailure;
+      break;
+    }
+    if (res_stat <= options_.tol_stationarity && res_eq <= options_.tol_equality &&
+        mu <= options_.tol_complementarity) {
+      summary.termination = QpTermination::kConverged;
+      break;
+    }
+    if (it >= options_.max_iterations) {
+      summary.termination = QpTermination::kMaxIterations;
+      break;
+    }
+    // Condensed weights and the predictor right-hand side (r_C = lam t, lam2 s).
+    for (int k = 0; k <= N; ++k) {
+      StageWork& w = ws_->st[k];
+      for (int i = 0; i < w.nrow; ++i) {
+        w.w1[i] = w.lam[i] / w.t[i];
+        w.rho1[i] = (-w.lam[i] * w.t[i] + w.lam[i] * w.r_g[i]) / w.t[i];
+        if (w.rho[i] > 0) {
+          w.w2[i] = w.lam2[i] / w.s[i];
+          w.rho2[i] = -w.lam2[i];
+          const double den = w.w1[i] + w.w2[i];
+          w.weff[i] = w.w1[i] * w.w2[i] / den;
+          w.reff[i] = w.rho1[i] - w.w1[i] * (w.rho1[i] + w.rho2[i] - w.r_s[i]) / den;
+        } else {
+          w.w2[i] = 0;
+          w.rho2[i] = 0;
+          w.weff[i] = w.w1[i];
+          w.reff[i] = w.rho1[i];
+        }
+      }
+    }
+    factorize(qp);
+    bool ok = true;
+    for (int k = 0; k < N; ++k) ok = ok && ws_->st[k].chol.info() == Eigen::Success;
+    if (!ok) {
+      summary.termination = QpTermination::kNumericalFailure;
+      break;
+    }
+    solve_newton(qp, *sol);
+    row_deltas(qp, true);
+    const double a_aff = std::min(1.0, max_step());
+    double mu_aff = 0;
+    for (int k = 0; k <= N; ++k) {
+      const StageWork& w = ws_->st[k];
+      for (int i = 0; i < w.nrow; ++i) {
+        mu_aff += (w.lam[i] + a_aff * w.dlam[i]) * (w.t[i] + a_aff * w.dt[i]);
+        if (w.rho[i] > 0) mu_aff += (w.lam2[i] + a_aff * w.dlam2[i]) * (w.s[i] + a_aff * w.ds[i]);
+      }
+    }
+    mu_aff /= mtot;
+    const double sigma = mu > 0 ? std::pow(std::clamp(mu_aff / mu, 0.0, 1.0), 3) : 0.0;
+    const double target = sigma * mu;
+    // Corrector: r_C = lam t + dlam_aff dt_aff - sigma mu.
+    for (int k = 0; k <= N; ++k) {
+      StageWork& w = ws_->st[k];
+      for (int i = 0; i < w.nrow; ++i) {
+        const double rc1 = w.lam[i] * w.t[i] + w.dlam_aff[i] * w.dt_aff[i] - target;
+        w.rho1[i] = (-rc1 + w.lam[i] * w.r_g[i]) / w.t[i];
+        if (w.rho[i] > 0) {
+          const double rc2 = w.lam2[i] * w.s[i] + w.dlam2_aff[i] * w.ds_aff[i] - target;
+          w.rho2[i] = -rc2 / w.s[i];
+          const double den = w.w1[i] + w.w2[i];
+          w.reff[i] = w.rho1[i] - w.w1[i] * (w.rho1[i] + w.rho2[i] - w.r_s[i]) / den;
+        } else {
+          w.reff[i] = w.rho1[i];
+        }
+      }
+    }
+    solve_newton(qp, *sol);
+    row_deltas(qp, false);
+    const double alpha = std::min(1.0, options_.step_fraction * max_step());
+    // A non-finite step (lost definiteness at extreme barrier weights) leaves the last
+    // iterate in place and reports the failure.
+    bool finite = std::isfinite(alpha) && alpha > 0;
+    for (int k = 0; k <= N && finite; ++k) {
+      const StageWork& w = ws_->st[k];
+      finite = w.dx.allFinite() && w.du.allFinite() && w.pi_new.allFinite() &&
+               w.dt.head(w.nrow).allFinite() && w.dlam.head(w.nrow).allFinite() &&
+               w.ds.head(w.nrow).allFinite() && w.dlam2.head(w.nrow).allFinite();
+    }
+    if (!finite) {
+      summary.termination = QpTermination::kNumericalFailure;
+      break;
+    }
+    for (int k = 0; k <= N; ++k) {
+      StageWork& w = ws_->st[k];
+      if (k >= 1) {
+        sol->x[k] += alpha * w.dx;
+        sol->pi[k] += alpha * (w.pi_new - sol->pi[k]);
+      }
+      if (k < N) sol->u[k] += alpha * w.du;
+      for (int i = 0; i < w.nrow; ++i) {
+        w.t[i] += alpha * w.dt[i];
+        w.lam[i] += alpha * w.dlam[i];
+        if (w.rho[i] > 0) {
+          w.s[i] += alpha * w.ds[i];
+          w.lam2[i] += alpha * w.dlam2[i];
+        }
+      }
+    }
+  }
+  if (summary.termination == QpTermination::kNumericalFailure ||
+      summary.termination == QpTermination::kMaxIterations) {
+    const double f = options_.acceptable_factor;
+    if (summary.stationarity <= f * options_.tol_stationarity &&
+        summary.equality <= f * options_.tol_equality &&
+        summary.complementarity <= f * options_.tol_complementarity)
+      summary.termination = QpTermination::kAcceptable;
+  }
+  write_multipliers(qp, sol);
+  return summary;
+}
+
+template <int NX, int NU, int NC, int N>
+QpKktResidual OcpQpSolver<NX, NU, NC, N>::kkt_residual(const Qp& qp, const Solution& sol) {
+  QpKktResidual r;
+  auto comp = [&r](double lam, double margin, double rho) {
+    // margin >= 0 where satisfied; for soft rows the slack absorbs the violation.
+    r.complementarity = std::max(r.complementarity, std::abs(lam * margin));
+    r.complementarity = std::max(r.complementarity, -lam);
+    if (rho > 0) r.complementarity = std::max(r.complementarity, lam - rho);
+  };
+  for (int k = 0; k <= N; ++k) {
+    const auto& s = qp.stage[k];
+    const VecX& x = sol.x[k];
+    const VecU u = k < N ? VecU(sol.u[k]) : VecU(VecU::Zero());
+    VecX gx = s.Q * x + s.q;
+    VecU gu = VecU::Zero();
+    if (k < N) {
+      gx.noalias() += s.S.transpose() * u;
+      gu = s.S * x + s.R * u + s.r + s.B.transpose() * sol.pi[k + 1];
+      gx.noalias() += s.A.transpose() * sol.pi[k + 1];
+      const VecX defect = s.A * x + s.B * u + s.b - sol.x[k + 1];
+      r.equality = std::max(r.equality, defect.template lpNorm<Eigen::Infinity>());
+    }
+    if (k >= 1) gx -= sol.pi[k];
+    // A soft row g <= h + s: violated (viol > 0) means s = viol and lam = rho; satisfied
+    // means s = 0 and lam * (h - g) = 0.
+    auto soft = [&comp](double lam, double viol, double rho) {
+      if (viol > 0) comp(rho - lam, viol, rho);
+      else comp(lam, -viol, rho);
+    };
+    if (k >= 1)
+      for (int j = 0; j < NX; ++j) {
+        if (std::isfinite(s.x_upper[j])) {
+          gx[j] += sol.lam_x_upper[k][j];
+          soft(sol.lam_x_upper[k][j], x[j] - s.x_upper[j], s.x_weight[j]);
+        }
+        if (std::isfinite(s.x_lower[j])) {
+          gx[j] -= sol.lam_x_lower[k][j];
+          soft(sol.lam_x_lower[k][j], s.x_lower[j] - x[j], s.x_weight[j]);
+        }
+      }
+    if (k < N)
+      for (int j = 0; j < NU; ++j) {
+        if (std::isfinite(s.u_upper[j])) {
+          const double lam = sol.lam_u_upper[k][j];
+          gu[j] += lam;
+          r.inequality = std::max(r.inequality, u[j] - s.u_upper[j]);
+          comp(lam, std::max(0.0, s.u_upper[j] - u[j]), 0.0);
+        }
+        if (std::isfinite(s.u_lower[j])) {
+          const double lam = sol.lam_u_lower[k][j];
+          gu[j] -= lam;
+          r.inequality = std::max(r.inequality, s.u_lower[j] - u[j]);
+          comp(lam, std::max(0.0, u[j] - s.u_lower[j]), 0.0);
+        }
+      }
+    for (int c = 0; c < s.nc; ++c) {
+      const double lam = sol.lam_c[k][c];
+      gx.noalias() += lam * s.C.row(c).transpose();
+      if (k < N) gu.noalias() += lam * s.D.row(c).transpose();
+      double v = s.C.row(c).dot(x);
+      if (k < N) v += s.D.row(c).dot(u);
+      soft(lam, v - s.d[c], s.d_weight[c]);
+    }
+    if (k >= 1) r.stationarity = std::max(r.stationarity, gx.template lpNorm<Eigen::Infinity>());
+    if (k < N) r.stationarity = std::max(r.stationarity, gu.template lpNorm<Eigen::Infinity>());
+  }
+  return r;
+}
+
+}  // namespace gust::nmpc
