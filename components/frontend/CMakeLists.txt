@@ -1,10 +1,13 @@
-# Front-end algorithm layer (no DDS): kinodynamic A* with the nominal force, its path type
-# and the collision-checker interface (analytic + OccupancyView adapter).
+# Front-end algorithm layer (no DDS): kinodynamic A* with the nominal force, its path type,
+# the collision checkers (analytic, OccupancyView exact and pre-labelled), the replanning
+# state machine and the frontend config.
 add_library(gust_frontend_lib
   src/collision_checker.cpp
   src/double_integrator.cpp
+  src/frontend_config.cpp
   src/kinodynamic_astar.cpp
   src/occupancy_checker.cpp
+  src/replan_state_machine.cpp
   src/search_options.cpp
   src/search_result.cpp
 )

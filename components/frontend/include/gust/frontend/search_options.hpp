@@ -48,8 +48,10 @@ struct SearchOptions {
   // m, node hashing voxel; key `position_resolution`, in [0.01, 2].
   double position_resolution = 0.1;
   // m/s, velocity bin of the node hash (0: position only, Fast-Planner style). Nonzero
-  // must be >= max_vel / 15 (5 bits per axis). Key `velocity_resolution`.
-  double velocity_resolution = 1.0;
+  // must be >= max_vel / 15 (5 bits per axis). Position only is the default: on the
+  // forest bench 1 m/s bins expanded ~3x more nodes at p95 for no gain in success.
+  // Key `velocity_resolution`.
+  double velocity_resolution = 0.0;
   // Collision checks per primitive of duration tau (the shot is checked at the same time
   // step tau / collision_substeps). Key `collision_substeps`, in [1, 200].
   int collision_substeps = 15;
