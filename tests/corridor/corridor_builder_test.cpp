@@ -143,6 +143,66 @@ TEST(CorridorBuilder, PathThroughAnObstacleFailsNamingTheSample) {
   EXPECT_GT(s.seed_retries, 0);
 }
 
+TEST(CorridorBuilder, BlockedPolytopeDetectionForMapChanges) {
+  const auto path = wavy_path(0.1);
+  const Forest forest = lane_forest(path, 5);
+  CorridorBuilder builder{CorridorOptions{}};
+  Corridor c;
+  CorridorSummary s;
+  ASSERT_TRUE(builder.build(path, forest.points, &c, &s)) << s.message;
+  EXPECT_EQ(first_blocked_polytope(c, forest.points, 0.3), -1);
+  // A new obstacle on the path near sample 120 blocks the polytope that covers it.
+  std::vector<Eigen::Vector3d> changed = forest.points;
+  changed.push_back(path[120] + Eigen::Vector3d(0, 0.25, 0));
+  const int k = first_blocked_polytope(c, changed, 0.3);
+  ASSERT_GE(k, 0);
+  EXPECT_LE(k, static_cast<int>(c.sample_polytope[120]));
+  EXPECT_GT(c.polytopes[static_cast<size_t>(k)].slack(path[120]) + 0.3, 0.0);
+  // Off a corner along the normal cone: distance t exactly, but no single halfspace has
+  // a.p - b >= t, so the exact test decides.
+  Corridor one;
+  one.polytopes = {c.polytopes[0]};
+  const Polytope& P = one.polytopes[0];
+  std::vector<Eigen::Vector3d> probe = {P.seed_start};
+  EXPECT_EQ(first_blocked_polytope(one, probe, 0.3), 0);
+  const auto verts = ConvexPolyhedron::from_halfspaces(P.normals, P.offsets).vertices();
+  ASSERT_FALSE(verts.empty());
+  // The vertex whose summed face normals are most oblique to every face.
+  Eigen::Vector3d corner = Eigen::Vector3d::Zero(), cone = Eigen::Vector3d::Zero();
+  double best = 2.0;
+  for (const Eigen::Vector3d& v : verts) {
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    for (int i = 0; i < P.size(); ++i)
+      if (std::abs(P.normals.row(i).dot(v) - P.offsets(i)) < 1e-7) n += P.normals.row(i).transpose();
+    n.normalize();
+    const double worst = (P.normals * n).maxCoeff();
+    if (worst < best) {
+      best = worst;
+      corner = v;
+      cone = n;
+    }
+  }
+  probe = {corner + 0.31 * cone};
+  ASSERT_LT((P.normals * probe[0] - P.offsets).maxCoeff(), 0.3);
+  EXPECT_EQ(first_blocked_polytope(one, probe, 0.3), -1);
+  probe = {corner + 0.29 * cone};
+  EXPECT_EQ(first_blocked_polytope(one, probe, 0.3), 0);
+  probe = {Eigen::Vector3d(std::nan(""), 0, 0)};
+  EXPECT_EQ(first_blocked_polytope(c, probe, 0.3), -1);
+
+  Eigen::Vector3d lo, hi;
+  ASSERT_TRUE(obstacle_region(path, CorridorOptions{}.polytope, &lo, &hi));
+  EXPECT_NEAR(lo.x(), 2.0 - 2.0, 1e-9);
+  EXPECT_NEAR(hi.x(), 28.0 + 2.0, 1e-6);
+  for (const Polytope& Q : c.polytopes) {
+    const ConvexPolyhedron poly = ConvexPolyhedron::from_halfspaces(Q.normals, Q.offsets);
+    for (const Eigen::Vector3d& v : poly.vertices()) {
+      EXPECT_TRUE((v.array() >= lo.array() - 1e-9).all() && (v.array() <= hi.array() + 1e-9).all());
+    }
+  }
+  EXPECT_FALSE(obstacle_region({}, CorridorOptions{}.polytope, &lo, &hi));
+}
+
 TEST(CorridorBuilder, InvalidInputsAndPolytopeLimit) {
   CorridorBuilder builder{CorridorOptions{}};
   Corridor c;

@@ -1,9 +1,12 @@
 #include "gust/corridor/corridor_builder.hpp"
 
+#include "gust/corridor/convex_polyhedron.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 namespace gust::corridor {
@@ -13,6 +16,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr int kMaxSeedHalvings = 6;
+constexpr double kDistanceTolerance = 1e-9;  // m
 
 // The sampled path as a polyline parameterised by arc length.
 class Polyline {
@@ -119,6 +123,37 @@ const char* to_string(CorridorTermination t) {
       return "invalid input";
   }
   return "?";
+}
+
+bool obstacle_region(const std::vector<Eigen::Vector3d>& samples, const PolytopeOptions& options,
+                     Eigen::Vector3d* lo, Eigen::Vector3d* hi) {
+  if (samples.empty()) return false;
+  Eigen::Vector3d a = samples.front(), b = samples.front();
+  for (const Eigen::Vector3d& p : samples) {
+    if (!p.allFinite()) return false;
+    a = a.cwiseMin(p);
+    b = b.cwiseMax(p);
+  }
+  *lo = a - options.box_half_extent;
+  *hi = b + options.box_half_extent;
+  return true;
+}
+
+int first_blocked_polytope(const Corridor& corridor, const std::vector<Eigen::Vector3d>& points, double radius) {
+  // Points that defined a halfspace sit at exactly `radius` up to rounding.
+  radius -= kDistanceTolerance;
+  for (size_t k = 0; k < corridor.polytopes.size(); ++k) {
+    const Polytope& P = corridor.polytopes[k];
+    if (P.size() == 0) continue;
+    std::optional<ConvexPolyhedron> poly;  // built only when a point needs the exact test
+    for (const Eigen::Vector3d& p : points) {
+      if (!p.allFinite()) continue;
+      if ((P.normals * p - P.offsets).maxCoeff() >= radius) continue;
+      if (!poly) poly = ConvexPolyhedron::from_halfspaces(P.normals, P.offsets);
+      if (poly->distance(p) < radius) return static_cast<int>(k);
+    }
+  }
+  return -1;
 }
 
 namespace {

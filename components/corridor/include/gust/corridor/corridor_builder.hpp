@@ -57,6 +57,19 @@ struct CorridorSummary {
   std::vector<PolytopeSummary> polytope_summaries;  // one per polytope built
 };
 
+// The region whose obstacle points can shape a corridor of `samples`: AABB(samples) grown
+// by box_half_extent (every local box lies inside). Query the map with it, e.g.
+// OccupancyView::occupied_centers_in_box(*lo, *hi). False for no / non-finite samples.
+bool obstacle_region(const std::vector<Eigen::Vector3d>& samples, const PolytopeOptions& options,
+                     Eigen::Vector3d* lo, Eigen::Vector3d* hi);
+
+// First polytope (index) that some point comes closer to than `radius` - 1e-9 m (exact:
+// one halfspace with a.p - b >= radius clears a point, otherwise the distance to the
+// polyhedron decides), or -1 when all points keep clear. Used to decide whether a new
+// map invalidates the current corridor. Non-finite points are ignored.
+int first_blocked_polytope(const Corridor& corridor, const std::vector<Eigen::Vector3d>& points,
+                           double radius);
+
 class CorridorBuilder {
  public:
   // Throws std::invalid_argument with options.validate()'s message on bad options.
