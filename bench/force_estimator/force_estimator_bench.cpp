@@ -1,6 +1,7 @@
 // Force estimator on the simulator: figure-8 at 1 m/s with yaw changes, world-frame force
 // steps (2, 0, 0) m/s^2 at t = 10 s held 8 s, then (0, 0, -1) from t = 20 s, and a null
 // run without force. Deterministic seeds. Last stdout line: one JSON object.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -17,18 +18,31 @@ std::string vec(const Eigen::Vector3d& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool verbose = argc > 1 && std::string(argv[1]) == "-v";
+  // Options: -v (per keyframe lines), key=value overrides of the estimator config for
+  // tuning: random_walk, huber.
+  bool verbose = false;
   SimRunOptions o;
+  EstimatorConfig cfg = matched_config(o);
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-v") verbose = true;
+    else if (a.rfind("random_walk=", 0) == 0) cfg.force_random_walk = std::stod(a.substr(12));
+    else if (a.rfind("huber=", 0) == 0) cfg.force_huber = std::stod(a.substr(6));
+    else {
+      std::fprintf(stderr, "unknown argument '%s'\n", a.c_str());
+      return 2;
+    }
+  }
   o.seed = 7;
   o.duration_s = 30.0;
   o.steps = {{10.0, {2.0, 0.0, 0.0}}, {18.0, {0.0, 0.0, 0.0}}, {20.0, {0.0, 0.0, -1.0}}};
-  const SimRunResult run = run_on_sim(o);
+  const SimRunResult run = run_on_sim(o, &cfg);
   const ForceMetrics m = evaluate(run, o.steps);
 
   SimRunOptions null_o = o;
   null_o.seed = 8;
   null_o.steps.clear();
-  const SimRunResult null_run = run_on_sim(null_o);
+  const SimRunResult null_run = run_on_sim(null_o, &cfg);
   const ForceMetrics n = evaluate(null_run, null_o.steps);
 
   if (verbose) {
@@ -38,6 +52,21 @@ int main(int argc, char** argv) {
                   to_string(e.status), e.valid, vec(e.force).c_str(), vec(k.true_force).c_str(),
                   vec(e.force_sigma).c_str(), vec(e.accel_bias).c_str(), e.solve_ms);
     }
+  }
+  {
+    double pre = 0, sol = 0, mar = 0, cov = 0, tot = 0;
+    int it = 0;
+    for (const auto& s : run.summaries) {
+      pre += s.preintegration_ms;
+      sol += s.solve_ms;
+      mar += s.marginalization_ms;
+      cov += s.covariance_ms;
+      tot += s.total_ms;
+      it += s.iterations_used;
+    }
+    const double n_s = static_cast<double>(std::max<size_t>(run.summaries.size(), 1));
+    std::printf("mean ms: preint %.3f solve %.3f marg %.3f cov %.3f total %.3f iterations %.2f\n",
+                pre / n_s, sol / n_s, mar / n_s, cov / n_s, tot / n_s, it / n_s);
   }
   std::printf("steps: settle_ms");
   for (double s : m.settle_ms) std::printf(" %.0f", s);

@@ -545,29 +545,41 @@ void SlidingWindowEstimator::marginalize_oldest() {
 }
 
 bool SlidingWindowEstimator::newest_covariance(Eigen::Matrix<double, 18, 18>* cov) const {
-  const int n = window_size(), dim = n * kTangent;
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(dim, dim);
-  Eigen::VectorXd b = Eigen::VectorXd::Zero(dim);
+  // The window's information matrix is block tridiagonal (a chain): eliminate the
+  // keyframes oldest first (Schur complement per pair); the last block left is the
+  // marginal information of the newest keyframe.
+  using Mat18 = Eigen::Matrix<double, kTangent, kTangent>;
+  const int n = window_size();
+  Eigen::MatrixXd h1 = Eigen::MatrixXd::Zero(kTangent, kTangent);
+  Eigen::VectorXd b1 = Eigen::VectorXd::Zero(kTangent);
+  const int c0[1] = {0};
   {
     const double* x0 = window_[0].state.x.data();
-    const int c[1] = {0};
-    accumulate(*prior_, &x0, c, &h, &b);
+    accumulate(*prior_, &x0, c0, &h1, &b1);
+    if (window_[0].pose) accumulate(*window_[0].pose, &x0, c0, &h1, &b1);
   }
-  for (int k = 0; k < n; ++k) {
-    const double* xk = window_[k].state.x.data();
-    const int ck[1] = {k * kTangent};
-    if (window_[k].pose) accumulate(*window_[k].pose, &xk, ck, &h, &b);
-    if (k == 0) continue;
-    const double* x2[2] = {window_[k - 1].state.x.data(), xk};
-    const int c2[2] = {(k - 1) * kTangent, k * kTangent};
-    for (const Factor* f : factors_between(k)) accumulate(*f, x2, c2, &h, &b);
+  Mat18 cur = h1;
+  Eigen::MatrixXd h2(2 * kTangent, 2 * kTangent);
+  Eigen::VectorXd b2(2 * kTangent);
+  const int c01[2] = {0, kTangent};
+  const int c1[1] = {kTangent};
+  for (int k = 1; k < n; ++k) {
+    h2.setZero();
+    b2.setZero();
+    h2.topLeftCorner<kTangent, kTangent>() = cur;
+    const double* x2[2] = {window_[k - 1].state.x.data(), window_[k].state.x.data()};
+    for (const Factor* f : factors_between(k)) accumulate(*f, x2, c01, &h2, &b2);
+    if (window_[k].pose) accumulate(*window_[k].pose, &x2[1], c1, &h2, &b2);
+    const Mat18 a = h2.topLeftCorner<kTangent, kTangent>();
+    Eigen::LLT<Mat18> llt(a);
+    if (llt.info() != Eigen::Success) return false;
+    const Mat18 c = h2.bottomLeftCorner<kTangent, kTangent>();
+    cur = h2.bottomRightCorner<kTangent, kTangent>() - c * llt.solve(c.transpose());
+    cur = 0.5 * (cur + cur.transpose()).eval();
   }
-  Eigen::LLT<Eigen::MatrixXd> llt(h);
+  Eigen::LLT<Mat18> llt(cur);
   if (llt.info() != Eigen::Success) return false;
-  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(dim, kTangent);
-  e.bottomRows<kTangent>().setIdentity();
-  const Eigen::MatrixXd x = llt.solve(e);
-  *cov = x.bottomRows<kTangent>();
+  *cov = llt.solve(Mat18::Identity());
   return cov->allFinite();
 }
 

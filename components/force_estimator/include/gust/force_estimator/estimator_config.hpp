@@ -54,10 +54,11 @@ struct EstimatorConfig {
   double min_keyframe_interval_s = 0.02;   // s, a closer pose is dropped (too_close)
 
   // --- external force model (`force.*`)
-  double force_random_walk = 1.0;   // m/s^2/sqrt(s): F_j - F_i ~ N(0, q^2 dt)
-  // Huber threshold on the whitened random-walk residual (0: quadratic). Lets a step
-  // through at once while small changes stay smoothed.
-  double force_huber = 2.0;
+  double force_random_walk = 0.2;   // m/s^2/sqrt(s): F_j - F_i ~ N(0, q^2 dt)
+  // Huber threshold on the whitened random-walk residual (0: quadratic). Robust (L1 for
+  // large changes): a step goes through within a keyframe or two while the thrust noise
+  // stays smoothed; a quadratic walk would trade one for the other.
+  double force_huber = 1.0;
 
   // --- initialisation prior on the first keyframe (`init.*`); p, q come from the pose
   double init_position_sigma = 1.0;      // m
