@@ -203,3 +203,35 @@ TEST(Estimator, PoseLessKeyframesWhenPosesStopAndRecovery) {
 
 }  // namespace
 }  // namespace gust::force_estimator
+
+namespace gust::force_estimator {
+namespace {
+
+TEST(Estimator, SolveTimeCapIsHonoured) {
+  // A cap far below one iteration: Ceres stops at once, the window keeps its
+  // propagated guess, the summary says so and nothing breaks.
+  Hover h;
+  h.cfg.max_solve_time_s = 1e-9;
+  SlidingWindowEstimator est(h.cfg);
+  std::vector<ForceEstimate> out;
+  std::vector<SolveSummary> sums;
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (TimeNs t = 0; t < kNsPerSec; t += 2'500'000) {
+    est.add_imu({t, Vec3(0, 0, kGravity), Vec3::Zero()});
+    if (t % (10 * kNsPerMs) == 0) est.add_rotor_speeds({t, Eigen::Vector4d::Constant(h.w_hover())});
+    if (t % (50 * kNsPerMs) == 0) est.add_pose({t, Vec3(0, 0, 1), Eigen::Quaterniond::Identity(), 0.01, 0.01});
+    est.process(&out, &sums);
+  }
+  ASSERT_EQ(sums.size(), 20u);
+  int capped = 0;
+  for (const auto& s : sums) {
+    capped += s.hit_time_cap;
+    EXPECT_TRUE(s.usable) << s.to_string();
+    EXPECT_LE(s.iterations_used, 1) << s.to_string();
+  }
+  EXPECT_GE(capped, 15);
+  EXPECT_TRUE(out.back().force.allFinite());
+}
+
+}  // namespace
+}  // namespace gust::force_estimator

@@ -279,3 +279,36 @@ TEST(Factors, CeresAdapterMatchesCeresManifold) {
 
 }  // namespace
 }  // namespace gust::force_estimator
+
+namespace gust::force_estimator {
+namespace {
+
+// A factor whose Jacobian is off by a small drag-sized term in one entry: the check
+// must see it (so a passing check means something).
+class Tampered final : public Factor {
+ public:
+  explicit Tampered(const Factor* f) : f_(f) {}
+  int residual_size() const override { return f_->residual_size(); }
+  int num_keyframes() const override { return f_->num_keyframes(); }
+  bool evaluate(const double* const* x, double* r, double* const* j) const override {
+    const bool ok = f_->evaluate(x, r, j);
+    if (j && j[0]) j[0][3 * layout::kTangent + layout::kDv] *= 1.01;  // row 3, d/dv_i
+    return ok;
+  }
+
+ private:
+  const Factor* f_;
+};
+
+TEST(Factors, JacobianCheckDetectsASmallError) {
+  std::mt19937_64 g(8);
+  const Preintegration pre = make_preintegration(&g);
+  DynamicsFactor f(&pre);
+  Tampered t(&f);
+  const KeyframeState a = random_state(&g), b = random_state(&g);
+  EXPECT_LT(jacobian_error(f, {a, b}), 1e-6);
+  EXPECT_GT(jacobian_error(t, {a, b}), 1e-5);  // >= 10x the pass tolerance
+}
+
+}  // namespace
+}  // namespace gust::force_estimator
