@@ -96,7 +96,8 @@ inline std::optional<mapping::OccupancyView> forest_view(const std::vector<Tree>
                                                          const Eigen::Vector3d& half,
                                                          double resolution = 0.1,
                                                          bool ground = true,
-                                                         std::string* error = nullptr) {
+                                                         std::string* error = nullptr,
+                                                         const mapping::OccupancyPolicy& policy = {}) {
   mapping::MapBuilderConfig cfg;
   cfg.resolution = resolution;
   cfg.max_range = std::min(200.0 * resolution, half.norm() + 1.0);
@@ -114,7 +115,7 @@ inline std::optional<mapping::OccupancyView> forest_view(const std::vector<Tree>
     if (error) *error = "MapBuilder dropped the forest cloud: " + s.brief();
     return std::nullopt;
   }
-  return mapping::OccupancyView::parse(builder.serialize_window(center), {}, error);
+  return mapping::OccupancyView::parse(builder.serialize_window(center), policy, error);
 }
 
 }  // namespace gust::frontend::test_worlds

@@ -90,6 +90,35 @@ TEST(InflatedViewChecker, AnswersExactlyLikeTheView) {
   EXPECT_THROW(InflatedViewChecker(make_map(3).view, -1.0), std::invalid_argument);
 }
 
+TEST(InflatedViewChecker, FollowsAConservativeUnknownPolicy) {
+  // Unknown inside the window occupied (the hollow trunks become solid); outside free.
+  test_worlds::ForestSpec spec;
+  spec.region_min = {-3.5, -3.5};
+  spec.region_max = {3.5, 3.5};
+  spec.count = 14;
+  const auto trees = test_worlds::random_forest(spec, 8);
+  mapping::OccupancyPolicy policy;
+  policy.unknown_in_window = mapping::UnknownPolicy::kOccupied;
+  policy.outside_window = mapping::UnknownPolicy::kFree;
+  std::string error;
+  const auto view = test_worlds::forest_view(trees, {0, 0, 1.5}, {4, 4, 2}, 0.1, true, &error, policy);
+  ASSERT_TRUE(view) << error;
+  const OccupancyViewChecker exact(*view);
+  const InflatedViewChecker fast(*view, 0.3);
+  Eigen::Vector3d lo, hi;
+  EXPECT_FALSE(fast.known_region(&lo, &hi));
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> ux(-4.5, 4.5), uz(-1.0, 4.0);
+  int free = 0;
+  for (int i = 0; i < 50000; ++i) {
+    const Eigen::Vector3d p(ux(rng), ux(rng), uz(rng));
+    const bool f = fast.is_free(p, 0.3);
+    ASSERT_EQ(f, exact.is_free(p, 0.3)) << p.transpose();
+    free += f;
+  }
+  EXPECT_GT(free, 1000);  // the scanned shell and outside the window
+}
+
 TEST(OccupancyViewChecker, KnownRegionIsTheWindow) {
   const ForestMap m = make_map(3);
   OccupancyViewChecker checker(m.view);

@@ -230,12 +230,20 @@ bool KinodynamicAstar::primitive_free(const Eigen::Vector3d& p, const Eigen::Vec
                                       const CollisionChecker& checker) {
   const int n = std::max(
       1, static_cast<int>(std::ceil(options_.collision_substeps * duration / options_.tau - 1e-9)));
-  // The end first: a primitive into an obstacle usually fails there.
+  // The end first (a primitive into an obstacle usually fails there), then the middle,
+  // then the rest by stride: a blocked primitive is found after few checks.
   if (!point_free(p + duration * v + (0.5 * duration * duration) * a, checker)) return false;
-  for (int k = 1; k < n; ++k) {
+  const auto at = [&](int k) {
     const double t = duration * static_cast<double>(k) / n;
-    if (!point_free(p + t * v + (0.5 * t * t) * a, checker)) return false;
-  }
+    return p + t * v + (0.5 * t * t) * a;
+  };
+  const int mid = n / 2;
+  if (mid > 0 && !point_free(at(mid), checker)) return false;
+  for (int stride : {4, 1})
+    for (int k = 1; k < n; ++k) {
+      if (k == mid || (stride == 4 ? k % 4 != 0 : k % 4 == 0)) continue;
+      if (!point_free(at(k), checker)) return false;
+    }
   return true;
 }
 

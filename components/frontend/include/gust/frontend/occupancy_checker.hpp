@@ -6,10 +6,12 @@
 //
 //  - OccupancyViewChecker: every query is OccupancyView::is_occupied_inflated (scans the
 //    ~(2r/res)^3 voxels of the sphere's bounding box).
-//  - InflatedViewChecker: the same answers, O(1) for almost every query. Built once per
-//    map for one radius (the search's inflation_radius): each voxel is labelled "free for
-//    any point in it", "occupied for any point in it" or "near an obstacle surface"; only
-//    the last falls back to the exact view query. Build cost ~ occupied voxels x the
+//  - InflatedViewChecker: the same answers, O(1) for most queries. Built once per map for
+//    one radius (the search's inflation_radius): each voxel is labelled "free for any
+//    point in it", "occupied for any point in it" or "near an obstacle surface"; only the
+//    last needs an exact query, which runs on a packed copy of the occupancy (one bit per
+//    voxel, rows along x) testing only the x-interval each row can reach, with the view's
+//    own arithmetic (so ties resolve identically). Build cost ~ occupied voxels x the
 //    ball's voxel count; build it when a map arrives, search many times.
 #pragma once
 
@@ -45,7 +47,7 @@ class InflatedViewChecker final : public CollisionChecker {
   // std::invalid_argument).
   InflatedViewChecker(const mapping::OccupancyView& view, double radius);
 
-  // Exactly OccupancyViewChecker's answer. Queries at another radius go to the view.
+  // Exactly OccupancyViewChecker's answer, at any radius (other radii skip the labels).
   bool is_free(const Eigen::Vector3d& p, double radius) const override;
   bool known_region(Eigen::Vector3d* min, Eigen::Vector3d* max) const override;
 
@@ -56,6 +58,12 @@ class InflatedViewChecker final : public CollisionChecker {
 
  private:
   enum Label : uint8_t { kFree = 0, kBoundary = 1, kBlocked = 2 };
+  // OccupancyView::is_occupied_inflated on the packed bits.
+  bool exact_occupied(const Eigen::Vector3d& p, double radius) const;
+  bool bit(int64_t x, int64_t y, int64_t z) const {
+    return (bits_[static_cast<size_t>((y + dims_[1] * z) * words_per_row_ + (x >> 6))] >> (x & 63)) & 1u;
+  }
+
   const mapping::OccupancyView* view_;
   double radius_;
   double resolution_;
@@ -63,6 +71,10 @@ class InflatedViewChecker final : public CollisionChecker {
   Eigen::Vector3d max_corner_;  // m
   bool faces_block_;            // outside-window space is occupied
   std::array<int64_t, 3> dims_{0, 0, 0};
+  double inv_resolution_;
+  std::array<int32_t, 3> key_lo_{0, 0, 0};  // OctoMap key of voxel (0, 0, 0)
+  int64_t words_per_row_ = 0;
+  std::vector<uint64_t> bits_;   // occupied (per the view's policy), rows along x
   std::vector<uint8_t> labels_;  // Label per voxel, x fastest
   size_t boundary_count_ = 0;
 };

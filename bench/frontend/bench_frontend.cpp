@@ -1,0 +1,244 @@
+// Front-end benchmark: KinodynamicAstar on seeded random forests, on real OccupancyViews
+// (synthetic surface points -> MapBuilder insert -> serialize_window -> OccupancyView::parse,
+// the `occupancy_map` path), each problem solved without a force and with a 2 m/s^2
+// horizontal force in a random direction. Prints figures; the last stdout line is one
+// JSON object. Never passes or fails on time.
+//
+// Searches run on InflatedViewChecker (built once per map, as the frontend does when a map
+// arrives; its build time is map_prep_ms_median) and, for comparison, a subset on the
+// per-query OccupancyViewChecker (direct_view_search_ms_median). Both give identical
+// collision answers; the direct subset differs only through the 50 ms time budget.
+// Timings are wall time with the default 50 ms budget: on a loaded machine more searches
+// hit the budget, so success_rate depends on load too.
+//
+// Solvable: start and goal free at the inflation radius and 6-connected through free
+// voxels (voxel centres free at the inflation radius): a geometric path exists. Goals lie
+// within the 7.5 m horizon, so success means the path reaches the goal. success_rate is
+// over solvable problems; success_rate_all over all.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "forest_map.hpp"
+#include "gust/frontend/kinodynamic_astar.hpp"
+#include "gust/frontend/occupancy_checker.hpp"
+
+using namespace gust::frontend;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr int kForests = 25;
+constexpr int kProblemsPerForest = 8;  // 200 problems, each with and without the force
+constexpr int kDirectEvery = 4;        // every 4th problem also on OccupancyViewChecker
+constexpr double kForce = 2.0;         // m/s^2
+
+double ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
+}
+double median(const std::vector<double>& v) { return percentile(v, 0.5); }
+double max_of(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+}
+
+// Free voxel centres of the window, 6-connected flood fill from `start`.
+class FreeSpace {
+ public:
+  FreeSpace(const gust::mapping::OccupancyView& view, const CollisionChecker& checker, double r)
+      : res_(view.resolution()), lo_(view.min_bound()) {
+    const Eigen::Vector3d ext = view.max_bound() - lo_;
+    for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>(std::lround(ext[a] / res_));
+    free_.assign(static_cast<size_t>(n_[0]) * n_[1] * n_[2], 0);
+    for (int z = 0; z < n_[2]; ++z)
+      for (int y = 0; y < n_[1]; ++y)
+        for (int x = 0; x < n_[0]; ++x)
+          free_[idx(x, y, z)] = checker.is_free(center(x, y, z), r) ? 1 : 0;
+  }
+  // True when the voxels of a and b are both free and connected.
+  bool connected(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+    int ka[3], kb[3];
+    if (!key(a, ka) || !key(b, kb) || !free_[idx(ka[0], ka[1], ka[2])] ||
+        !free_[idx(kb[0], kb[1], kb[2])])
+      return false;
+    std::vector<uint8_t> seen(free_.size(), 0);
+    std::deque<size_t> q{idx(ka[0], ka[1], ka[2])};
+    seen[q.front()] = 1;
+    const size_t goal = idx(kb[0], kb[1], kb[2]);
+    const size_t sy = static_cast<size_t>(n_[0]), sz = sy * static_cast<size_t>(n_[1]);
+    while (!q.empty()) {
+      const size_t c = q.front();
+      q.pop_front();
+      if (c == goal) return true;
+      const int x = static_cast<int>(c % sy), y = static_cast<int>((c / sy) % n_[1]),
+                z = static_cast<int>(c / sz);
+      const int d[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+      for (const auto& o : d) {
+        const int X = x + o[0], Y = y + o[1], Z = z + o[2];
+        if (X < 0 || Y < 0 || Z < 0 || X >= n_[0] || Y >= n_[1] || Z >= n_[2]) continue;
+        const size_t i = idx(X, Y, Z);
+        if (free_[i] && !seen[i]) {
+          seen[i] = 1;
+          q.push_back(i);
+        }
+      }
+    }
+    return false;
+  }
+
+ private:
+  size_t idx(int x, int y, int z) const {
+    return static_cast<size_t>(x) + static_cast<size_t>(n_[0]) * (static_cast<size_t>(y) + static_cast<size_t>(n_[1]) * static_cast<size_t>(z));
+  }
+  Eigen::Vector3d center(int x, int y, int z) const {
+    return lo_ + res_ * (Eigen::Vector3d(x, y, z) + Eigen::Vector3d::Constant(0.5));
+  }
+  bool key(const Eigen::Vector3d& p, int k[3]) const {
+    for (int a = 0; a < 3; ++a) {
+      k[a] = static_cast<int>(std::floor((p[a] - lo_[a]) / res_));
+      if (k[a] < 0 || k[a] >= n_[a]) return false;
+    }
+    return true;
+  }
+  double res_;
+  Eigen::Vector3d lo_;
+  int n_[3] = {0, 0, 0};
+  std::vector<uint8_t> free_;
+};
+
+struct Figures {
+  std::vector<double> search_ms, expanded, checks;
+  int problems = 0, solvable = 0, success = 0, success_all = 0, partial = 0;
+  int failures_solvable = 0;
+  void add(const SearchSummary& s, bool solvable_problem) {
+    ++problems;
+    search_ms.push_back(static_cast<double>(s.search_time_us) * 1e-3);
+    expanded.push_back(s.expanded_nodes);
+    checks.push_back(static_cast<double>(s.collision_checks));
+    if (s.status == SearchStatus::kPartial) ++partial;
+    if (s.reaches_goal) ++success_all;
+    if (solvable_problem) {
+      ++solvable;
+      if (s.reaches_goal) ++success;
+      else ++failures_solvable;
+    }
+  }
+  double rate() const { return solvable ? static_cast<double>(success) / solvable : 0.0; }
+};
+
+}  // namespace
+
+int main() {
+  const auto t_start = Clock::now();
+  const SearchOptions options;  // the defaults (= config/frontend.yaml)
+  KinodynamicAstar astar(options);
+  const Eigen::Vector3d center(0, 0, 1.5), half(6, 6, 3);  // config/mapping.yaml's window
+  Figures all, no_force, with_force, direct;
+  std::vector<double> map_ms, prep_ms, boundary_share;
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> uxy(-5.3, 5.3), uz(0.8, 2.5), uang(-M_PI, M_PI);
+  int problem_index = 0;
+  std::vector<std::string> failure_lines;
+
+  for (int f = 0; f < kForests; ++f) {
+    test_worlds::ForestSpec spec;
+    spec.region_min = {-6.0, -6.0};
+    spec.region_max = {6.0, 6.0};
+    spec.count = 60;  // ~0.4 trees / m^2 before the gap rule trims it
+    spec.min_gap = 0.7;
+    const auto trees = test_worlds::random_forest(spec, 1000 + static_cast<uint64_t>(f));
+    std::string error;
+    const auto t0 = Clock::now();
+    const auto view = test_worlds::forest_view(trees, center, half, 0.1, true, &error);
+    const auto t1 = Clock::now();
+    if (!view) {
+      std::fprintf(stderr, "forest %d: %s\n", f, error.c_str());
+      return 1;
+    }
+    const InflatedViewChecker fast(*view, options.inflation_radius);
+    const auto t2 = Clock::now();
+    map_ms.push_back(ms(t0, t1));
+    prep_ms.push_back(ms(t1, t2));
+    boundary_share.push_back(static_cast<double>(fast.boundary_voxels()) /
+                             static_cast<double>(fast.voxels()));
+    const OccupancyViewChecker exact(*view);
+    const FreeSpace space(*view, fast, options.inflation_radius);
+
+    for (int k = 0; k < kProblemsPerForest; ++k, ++problem_index) {
+      SearchProblem p;
+      // Free start and goal, 4 to 7.3 m apart (inside the horizon).
+      for (int tries = 0; tries < 1000; ++tries) {
+        p.start_p = {uxy(rng), uxy(rng), uz(rng)};
+        p.goal_p = {uxy(rng), uxy(rng), uz(rng)};
+        const double d = (p.goal_p - p.start_p).norm();
+        if (d >= 4.0 && d <= 7.3 && fast.is_free(p.start_p, options.inflation_radius) &&
+            fast.is_free(p.goal_p, options.inflation_radius))
+          break;
+      }
+      const bool solvable = space.connected(p.start_p, p.goal_p);
+      const double ang = uang(rng);
+      for (const bool force_on : {false, true}) {
+        p.nominal_force = force_on ? Eigen::Vector3d(kForce * std::cos(ang), kForce * std::sin(ang), 0)
+                                   : Eigen::Vector3d::Zero();
+        p.start_a = p.nominal_force;  // hovering against it
+        SearchResult path;
+        const SearchSummary s = astar.search(p, fast, &path);
+        all.add(s, solvable);
+        (force_on ? with_force : no_force).add(s, solvable);
+        if (solvable && !s.reaches_goal && failure_lines.size() < 12) {
+          char line[256];
+          std::snprintf(line, sizeof line, "  forest %d problem %d force %d: %s", f, k, force_on ? 1 : 0,
+                        s.brief().c_str());
+          failure_lines.push_back(line);
+        }
+        if (problem_index % kDirectEvery == 0) {
+          SearchResult path2;
+          direct.add(astar.search(p, exact, &path2), solvable);
+        }
+      }
+    }
+  }
+
+  auto line = [](const char* name, const Figures& f) {
+    std::printf("%-22s %3d searches, %3d solvable: success %.3f of solvable (%d/%d), %.3f of all; "
+                "search ms median %.3f p95 %.3f max %.3f; expanded median %.0f p95 %.0f; "
+                "collision checks median %.0f\n",
+                name, f.problems, f.solvable, f.rate(), f.success, f.solvable,
+                f.problems ? static_cast<double>(f.success_all) / f.problems : 0.0, median(f.search_ms),
+                percentile(f.search_ms, 0.95), max_of(f.search_ms), median(f.expanded),
+                percentile(f.expanded, 0.95), median(f.checks));
+  };
+  std::printf("maps: %d forests, window %.0fx%.0fx%.0f m at 0.1 m; MapBuilder + serialize + parse median "
+              "%.1f ms; InflatedViewChecker build median %.1f ms (boundary voxels %.1f %%)\n",
+              kForests, 2 * half.x(), 2 * half.y(), 2 * half.z(), median(map_ms), median(prep_ms),
+              100.0 * median(boundary_share));
+  line("all", all);
+  line("no force", no_force);
+  line("2 m/s^2 force", with_force);
+  line("direct view (subset)", direct);
+  for (const auto& l : failure_lines) std::printf("%s\n", l.c_str());
+  std::fprintf(stderr, "  total %.1f s\n", ms(t_start, Clock::now()) * 1e-3);
+  std::printf(
+      "{\"search_ms_median\": %.4f, \"search_ms_p95\": %.4f, \"search_ms_max\": %.4f, "
+      "\"expanded_nodes_median\": %.1f, \"success_rate\": %.4f, \"success_rate_all\": %.4f, "
+      "\"problems\": %d, \"searches\": %d, \"solvable_searches\": %d, "
+      "\"search_ms_median_no_force\": %.4f, \"search_ms_median_force\": %.4f, "
+      "\"search_ms_p95_force\": %.4f, \"success_rate_no_force\": %.4f, \"success_rate_force\": %.4f, "
+      "\"direct_view_search_ms_median\": %.4f, \"direct_view_search_ms_p95\": %.4f, "
+      "\"map_prep_ms_median\": %.3f, \"force_m_s2\": %.1f}\n",
+      median(all.search_ms), percentile(all.search_ms, 0.95), max_of(all.search_ms), median(all.expanded),
+      all.rate(), all.problems ? static_cast<double>(all.success_all) / all.problems : 0.0,
+      kForests * kProblemsPerForest, all.problems, all.solvable, median(no_force.search_ms),
+      median(with_force.search_ms), percentile(with_force.search_ms, 0.95), no_force.rate(),
+      with_force.rate(), median(direct.search_ms), percentile(direct.search_ms, 0.95), median(prep_ms),
+      kForce);
+  return 0;
+}
