@@ -134,6 +134,12 @@ TEST(PolytopeBuilder, SeedInCollisionIsAClearError) {
   ASSERT_TRUE(builder.build(cloud, {0, 0, 0}, {1, 0, 0}, &P, &s)) << s.message;
   EXPECT_NEAR(s.seed_margin, 0.0025, 1e-9);
   expect_valid(P, s, cloud, 0.3);
+  // Near an end of the seed, off its axis: the metric-optimal plane would cut the seed
+  // once shifted by r, so the normal is turned towards the seed (and the seed stays in).
+  cloud = {{1.2, 0.31, 0.0}, {-0.2, -0.31, 0.05}};
+  ASSERT_TRUE(builder.build(cloud, {0, 0, 0}, {1, 0, 0}, &P, &s)) << s.message;
+  EXPECT_GE(s.halfspaces_blended, 1);
+  expect_valid(P, s, cloud, 0.3);
 }
 
 TEST(PolytopeBuilder, ZeroLengthSeedIsAPointSeed) {

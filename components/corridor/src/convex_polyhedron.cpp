@@ -51,8 +51,10 @@ ConvexPolyhedron ConvexPolyhedron::from_halfspaces(const HalfspaceNormals& norma
     poly.clip(a / n, offsets(i) / n, i);
   }
   poly.facet_.assign(static_cast<size_t>(m), false);
+  // Any face left with area counts: dropping a halfspace whose face is tiny but not empty
+  // could add a long thin tip, while keeping a needless one costs nothing.
   for (const Face& f : poly.faces_)
-    if (f.halfspace >= 0 && polygon_area(f.loop) > 1e-14) poly.facet_[static_cast<size_t>(f.halfspace)] = true;
+    if (f.halfspace >= 0 && polygon_area(f.loop) > 1e-18) poly.facet_[static_cast<size_t>(f.halfspace)] = true;
   return poly;
 }
 

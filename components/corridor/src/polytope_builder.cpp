@@ -235,7 +235,7 @@ bool PolytopeBuilder::attempt(const Eigen::Vector3d& s, const Eigen::Vector3d& e
   sum.termination = PolytopeTermination::kIterationLimit;
   for (round = 1; round <= options_.max_iterations; ++round) {
     const auto ts = Clock::now();
-    separate(ell, s, e, margin);
+    sum.halfspaces_blended = separate(ell, s, e, margin);
     const int m = static_cast<int>(normals_.size());
     A.resize(m + 6, 3);
     b.resize(m + 6);
@@ -305,8 +305,9 @@ bool PolytopeBuilder::attempt(const Eigen::Vector3d& s, const Eigen::Vector3d& e
   return sum.usable;
 }
 
-void PolytopeBuilder::separate(const Ellipsoid& metric, const Eigen::Vector3d& s, const Eigen::Vector3d& e,
-                               double margin) {
+int PolytopeBuilder::separate(const Ellipsoid& metric, const Eigen::Vector3d& s, const Eigen::Vector3d& e,
+                              double margin) {
+  int blended = 0;
   const double r = options_.inflation_radius;
   normals_.clear();
   offsets_.clear();
@@ -342,6 +343,7 @@ void PolytopeBuilder::separate(const Ellipsoid& metric, const Eigen::Vector3d& s
       }
       a = ((1 - hi) * a_opt + hi * a0).normalized();
       if (g(a) < 0) a = a0;
+      ++blended;
     }
     const double off = a.dot(p) - r;
     normals_.push_back(a);
@@ -357,6 +359,7 @@ void PolytopeBuilder::separate(const Ellipsoid& metric, const Eigen::Vector3d& s
     remaining_.resize(w);
     metric_dist_.resize(w);
   }
+  return blended;
 }
 
 }  // namespace gust::corridor

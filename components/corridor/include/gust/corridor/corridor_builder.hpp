@@ -70,6 +70,7 @@ bool obstacle_region(const std::vector<Eigen::Vector3d>& samples, const Polytope
 int first_blocked_polytope(const Corridor& corridor, const std::vector<Eigen::Vector3d>& points,
                            double radius);
 
+// Holds a PolytopeBuilder (scratch buffers): one builder per thread.
 class CorridorBuilder {
  public:
   // Throws std::invalid_argument with options.validate()'s message on bad options.

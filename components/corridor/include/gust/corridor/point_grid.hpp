@@ -11,7 +11,7 @@ namespace gust::corridor {
 
 class PointGrid {
  public:
-  // Non-finite points are dropped (counted in dropped()). `cell` in m, > 0; if the cloud's
+  // Non-finite points are dropped (counted in dropped()); at most 2^32 - 1 points. `cell` in m, > 0; if the cloud's
   // bounding box would need more than `max_cells` cells the cell grows until it fits.
   PointGrid(const std::vector<Eigen::Vector3d>& points, double cell, size_t max_cells = size_t{1} << 22);
 

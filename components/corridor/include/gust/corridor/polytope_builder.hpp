@@ -57,6 +57,7 @@ struct PolytopeSummary {
   size_t points_in_box = 0;          // cropped points of the last attempt
   int halfspaces_separating = 0;     // before redundancy removal, box faces included
   int halfspaces = 0;                // in the result
+  int halfspaces_blended = 0;        // last round: normals turned towards the seed for its margin
   int box_shrinks = 0;               // rebuilds with a smaller box to meet max_halfspaces
   bool cap_exceeded = false;         // more than max_halfspaces were needed for safety
   double seed_clearance = 0.0;       // m, seed to nearest cropped point (inf if none)
@@ -66,6 +67,7 @@ struct PolytopeSummary {
   double crop_us = 0.0, separation_us = 0.0, mvie_us = 0.0, reduce_us = 0.0, total_us = 0.0;
 };
 
+// Holds scratch buffers: one builder per thread.
 class PolytopeBuilder {
  public:
   // Throws std::invalid_argument with options.validate()'s message on bad options.
@@ -86,8 +88,9 @@ class PolytopeBuilder {
                   PolytopeSummary* summary);
   bool attempt(const Eigen::Vector3d& s, const Eigen::Vector3d& e, const Eigen::Vector3d& lo,
                const Eigen::Vector3d& hi, Polytope* out, PolytopeSummary* summary);
-  void separate(const Ellipsoid& metric, const Eigen::Vector3d& s, const Eigen::Vector3d& e,
-                double margin);
+  // Fills normals_/offsets_; returns how many normals were blended for the seed margin.
+  int separate(const Ellipsoid& metric, const Eigen::Vector3d& s, const Eigen::Vector3d& e,
+               double margin);
 
   PolytopeOptions options_;
   MvieOptions mvie_options_;
