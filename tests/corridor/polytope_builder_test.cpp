@@ -243,6 +243,59 @@ TEST(PolytopeBuilder, HalfspaceCapIsMetByShrinkingTheBox) {
   EXPECT_LE(s.halfspaces, std::max(14, uncapped));
 }
 
+TEST(PointGrid, CropMatchesBruteForce) {
+  const auto cloud = random_cloud(5000, 17, {-7, -3, 0}, {9, 5, 2});
+  for (double cell : {0.05, 0.5, 3.0}) {
+    const PointGrid grid(cloud, cell);
+    EXPECT_EQ(grid.size(), cloud.size());
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<double> u(-10.0, 10.0);
+    for (int q = 0; q < 50; ++q) {
+      Eigen::Vector3d a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+      const Eigen::Vector3d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+      std::vector<Eigen::Vector3d> got;
+      const size_t n = grid.crop(lo, hi, &got);
+      size_t want = 0;
+      for (const auto& p : cloud) want += (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+      EXPECT_EQ(n, want);
+      EXPECT_EQ(got.size(), want);
+      for (const auto& p : got) EXPECT_TRUE((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all());
+    }
+  }
+  // A huge extent with a tiny cell: the cell grows to bound memory.
+  const PointGrid coarse({{0, 0, 0}, {1e5, 1e5, 1e3}}, 0.01);
+  EXPECT_GT(coarse.cell(), 0.01);
+  std::vector<Eigen::Vector3d> got;
+  EXPECT_EQ(coarse.crop({-1, -1, -1}, {1, 1, 1}, &got), 1u);
+}
+
+TEST(PolytopeBuilder, FarFromTheOriginIsTheSamePolytopeTranslatedAndInsideTheBox) {
+  const auto cloud = random_cloud(400, 6, {-4, -4, -2}, {5, 4, 2});
+  const Eigen::Vector3d shift(5000.0, -3000.0, 250.0);
+  std::vector<Eigen::Vector3d> moved;
+  for (const auto& p : cloud) moved.push_back(p + shift);
+  PolytopeBuilder builder{PolytopeOptions{}};
+  int compared = 0;
+  for (int k = 0; k < 20 && compared < 4; ++k) {
+    const Eigen::Vector3d s(-1 + 0.15 * k, 0.1 * k - 1, 0), e = s + Eigen::Vector3d(0.9, 0.3, 0);
+    Polytope a, b;
+    PolytopeSummary sa, sb;
+    const bool ok = builder.build(cloud, s, e, &a, &sa);
+    ASSERT_EQ(ok, builder.build(moved, s + shift, e + shift, &b, &sb));
+    if (!ok) continue;
+    ++compared;
+    expect_valid(b, sb, moved, 0.3);
+    EXPECT_NEAR(b.volume_m3, a.volume_m3, 1e-6 * a.volume_m3);
+    EXPECT_EQ(a.size(), b.size());
+    // Inside the local box shrunk by r.
+    const Eigen::Vector3d lo = (s.cwiseMin(e) - Eigen::Vector3d(2, 2, 1)).array() + 0.3;
+    const Eigen::Vector3d hi = (s.cwiseMax(e) + Eigen::Vector3d(2, 2, 1)).array() - 0.3;
+    for (const auto& v : ConvexPolyhedron::from_halfspaces(a.normals, a.offsets).vertices())
+      EXPECT_TRUE((v.array() >= lo.array() - 1e-9).all() && (v.array() <= hi.array() + 1e-9).all());
+  }
+  EXPECT_GE(compared, 3);
+}
+
 TEST(PolytopeBuilder, ForestSeedsDefaultVolumeAtLeastFiriFourIterations) {
   ForestOptions fo;
   fo.seed = 21;
