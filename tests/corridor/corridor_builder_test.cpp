@@ -27,7 +27,7 @@ Forest lane_forest(const std::vector<Eigen::Vector3d>& lane, uint64_t seed) {
 }
 
 void expect_valid_corridor(const Corridor& c, const CorridorSummary& s, const std::vector<Eigen::Vector3d>& path,
-                           const std::vector<Eigen::Vector3d>& cloud, double r) {
+                           const std::vector<Eigen::Vector3d>& cloud, double r, double reuse_margin = 0.1) {
   ASSERT_TRUE(s.usable) << s.message;
   ASSERT_EQ(c.sample_polytope.size(), path.size());
   ASSERT_FALSE(c.polytopes.empty());
@@ -51,6 +51,8 @@ void expect_valid_corridor(const Corridor& c, const CorridorSummary& s, const st
       const Polytope& Q = c.polytopes[k + 1];
       // Each next seed starts inside the previous polytope: they share a full-volume piece.
       EXPECT_GT(P.slack(Q.seed_start), 0.0) << "polytope " << k;
+      // ... with the reuse margin (or half the slack of P's own start) to spare.
+      EXPECT_GE(P.slack(Q.seed_start), std::min(reuse_margin, 0.5 * P.slack(P.seed_start)) - 1e-9) << k;
       HalfspaceNormals A(P.size() + Q.size(), 3);
       Eigen::VectorXd b(P.size() + Q.size());
       A << P.normals, Q.normals;
@@ -91,7 +93,7 @@ TEST(CorridorBuilder, SparseSamplesAndThinReference) {
   Corridor c;
   CorridorSummary s;
   ASSERT_TRUE(builder.build(sparse, forest.points, &c, &s)) << s.message;
-  expect_valid_corridor(c, s, sparse, forest.points, 0.3);
+  expect_valid_corridor(c, s, sparse, forest.points, 0.3, 0.3);
 }
 
 TEST(CorridorBuilder, SingleSampleAndRepeatedSamples) {

@@ -231,7 +231,8 @@ bool CorridorBuilder::build(const std::vector<Eigen::Vector3d>& samples, const P
                         " (near sample " + std::to_string(sum.failed_sample) + "): " + ps.message);
     }
     sum.cap_exceeded += ps.cap_exceeded ? 1 : 0;
-    const double reuse = std::min(options_.reuse_margin, 0.5 * ps.seed_margin);
+    // Half the start's own slack at most, so the walk always advances (slack is 1-Lipschitz).
+    const double reuse = std::min(options_.reuse_margin, 0.5 * poly.slack(path.point(u0)));
     double u2 = advance_inside(path, poly, u0, reuse);
     const bool last = u2 >= path.length();
     const uint32_t k = static_cast<uint32_t>(out->polytopes.size());

@@ -70,7 +70,7 @@ std::string CorridorOptions::validate() const {
   const std::string p = polytope.validate();
   if (!p.empty()) return "polytope." + p;
   if (!in(seed_length, 0.05, 10.0)) return bad("seed_length", seed_length, "in [0.05, 10] m");
-  if (!in(reuse_margin, 0.0, 2.0)) return bad("reuse_margin", reuse_margin, "in [0, 2] m");
+  if (!in(reuse_margin, 0.01, 2.0)) return bad("reuse_margin", reuse_margin, "in [0.01, 2] m");
   if (!in(chord_tolerance, 0.0, 1.0))
     return bad("chord_tolerance", chord_tolerance, "in [0, 1] m");
   if (max_polytopes < 1 || max_polytopes > 10000)

@@ -7,11 +7,11 @@
 //      a seed in collision is halved (up to 6 times) before the corridor fails.
 //   2. polytope P_k around the chord [path(u0), path(u1)] (PolytopeBuilder).
 //   3. u2 = the farthest u such that the path from u0 to u stays inside P_k with slack
-//      >= min(reuse_margin, seed margin / 2) (exact: slack is linear along each piece).
-//      Samples with u in (previous u2, u2] go to P_k.
-//   4. the next seed starts at path(u2), which is inside P_k with that slack, so P_k and
-//      P_{k+1} share at least a neighbourhood of path(u2). Since slack is 1-Lipschitz in u
-//      and path(u0) has slack >= the seed margin, u2 - u0 >= seed margin / 2 > 0.
+//      >= m_k = min(reuse_margin, slack of path(u0) / 2) (exact: slack is linear along each
+//      piece). Samples with u in (previous u2, u2] go to P_k.
+//   4. the next seed starts at path(u2), which is inside P_k with slack m_k, so P_k and
+//      P_{k+1} share the ball of radius min(m_k, seed margin of P_{k+1}) around path(u2).
+//      Since slack is 1-Lipschitz in u, u2 - u0 >= slack(path(u0)) - m_k >= seed margin / 2.
 // Every sample is thus inside its polytope (with the slack above), and the polytopes are
 // ordered along the path.
 #pragma once

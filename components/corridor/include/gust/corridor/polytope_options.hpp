@@ -82,7 +82,9 @@ struct CorridorOptions {
   // m, longest path length one seed segment covers. Key `seed_length`, in [0.05, 10].
   double seed_length = 1.0;
   // m, a path sample stays on the current polytope while it is at least this far inside
-  // every halfspace. Key `reuse_margin`, in [0, 2].
+  // every halfspace (capped at half the slack of the polytope's start point); the next
+  // polytope starts there, so consecutive polytopes share a ball of about this radius.
+  // Key `reuse_margin`, in [0.01, 2].
   double reuse_margin = 0.1;
   // m, samples between the seed's ends may deviate this much from the chord. Key
   // `chord_tolerance`, in [0, 1].
