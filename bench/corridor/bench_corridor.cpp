@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -49,7 +50,7 @@ std::vector<Seed> make_seeds(const PointGrid& grid, const ForestOptions& f, doub
   std::vector<Eigen::Vector3d> near;
   for (int tries = 0; static_cast<int>(out.size()) < n && tries < 100 * n; ++tries) {
     const Eigen::Vector3d s(2 + u01(rng) * (f.size.x() - 4), 2 + u01(rng) * (f.size.y() - 4), 1.0 + u01(rng));
-    const double yaw = 2 * M_PI * u01(rng), pitch = (u01(rng) - 0.5) * 0.5;
+    const double yaw = 2 * std::numbers::pi * u01(rng), pitch = (u01(rng) - 0.5) * 0.5;
     const Eigen::Vector3d e =
         s + Eigen::Vector3d(std::cos(yaw) * std::cos(pitch), std::sin(yaw) * std::cos(pitch), std::sin(pitch));
     const Eigen::Vector3d m = Eigen::Vector3d::Constant(r + 0.1);

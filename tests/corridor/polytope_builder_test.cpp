@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "gust/corridor/convex_polyhedron.hpp"
@@ -109,7 +110,7 @@ TEST(PolytopeBuilder, NoPointsGivesTheShrunkBox) {
   EXPECT_NEAR(P.volume_m3, vol, 1e-9);
   EXPECT_EQ(s.points_in_box, 0u);
   // The MVIE of a box has the half edges as semi-axes.
-  EXPECT_NEAR(P.ellipsoid.volume(), 4.0 / 3.0 * M_PI * vol / 8.0, 4.0 / 3.0 * M_PI * vol / 8.0 * 2e-3);
+  EXPECT_NEAR(P.ellipsoid.volume(), 4.0 / 3.0 * std::numbers::pi * vol / 8.0, 4.0 / 3.0 * std::numbers::pi * vol / 8.0 * 2e-3);
   EXPECT_EQ(s.termination, PolytopeTermination::kConverged);
 }
 
