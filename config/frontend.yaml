@@ -2,6 +2,15 @@
 # Every key is optional; the values below are the defaults (REFERENCE.md released values
 # unless noted). Units SI, world frame z up, forces mass-normalised (m/s^2).
 reference_dt: 0.05            # s, spacing of reference_path samples
+# Component (gust_frontend process, frontend_component.hpp).
+tick_rate_hz: 20.0            # Hz, state machine ticks; a search runs inline in its tick
+require_map: true             # no search before the first occupancy_map
+odometry_timeout_s: 0.5       # s, no planning when odometry is older (receive time)
+hold_deceleration: 1.5        # m/s^2, braking of the HOLD path (fastest axis)
+hold_duration_s: 2.0          # s, at rest at the end of the HOLD path
+map_policy:
+  unknown_in_window: free     # unknown voxels inside the window (replans cover new obstacles)
+  outside_window: occupied    # the search stays inside the map window
 search:
   input_levels: [-3.0, -1.5, 0.0, 1.5, 3.0]   # m/s^2 per axis of the INPUT (125 primitives)
   force_balance_level: true   # per axis, the interior level nearest -force becomes -force

@@ -14,3 +14,11 @@ add_library(gust_frontend_lib
 target_include_directories(gust_frontend_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gust_frontend_lib PUBLIC Eigen3::Eigen gust_core gust_occupancy_view
   PRIVATE gust_warnings)
+
+# The component (bus + messages), only when the DDS types are built.
+if(TARGET gust_msgs)
+  add_library(gust_frontend_component src/frontend_component.cpp)
+  target_include_directories(gust_frontend_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(gust_frontend_component PUBLIC gust_frontend_lib gust_msgs gust_occupancy_view
+    PRIVATE gust_warnings)
+endif()

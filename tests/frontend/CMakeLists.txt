@@ -12,3 +12,21 @@ target_link_libraries(gust_frontend_tests PRIVATE gust_frontend_lib gust_mapping
 # The shipped config/frontend.yaml is loaded by a test.
 target_compile_definitions(gust_frontend_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(gust_frontend_tests)
+
+if(TARGET gust_frontend_component)
+  add_executable(gust_frontend_component_tests component_test.cpp)
+  target_link_libraries(gust_frontend_component_tests PRIVATE gust_frontend_component gust_mapping_lib
+    GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_frontend_component_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(gust_frontend_component_tests)
+endif()
+
+# gust_frontend as a process (DDS domain ids 60-64).
+if(TARGET gust_frontend AND TARGET gust_topic)
+  add_executable(gust_frontend_app_tests frontend_app_test.cpp)
+  target_link_libraries(gust_frontend_app_tests PRIVATE GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_frontend_app_tests PRIVATE GUST_FRONTEND="$<TARGET_FILE:gust_frontend>"
+    GUST_TOPIC="$<TARGET_FILE:gust_topic>" GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(gust_frontend_app_tests gust_frontend gust_topic)
+  gtest_discover_tests(gust_frontend_app_tests PROPERTIES TIMEOUT 90)
+endif()

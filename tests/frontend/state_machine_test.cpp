@@ -416,7 +416,10 @@ TEST(ReplanOptions, ValidateAndLoadStrictly) {
 }
 
 TEST(FrontendConfig, ShippedFileLoadsWithTheDefaults) {
-  const FrontendConfig c = FrontendConfig::load_file(GUST_SOURCE_DIR "/config/frontend.yaml");
+  // The file also holds the component's keys (tick_rate_hz, ...), so no finish() here:
+  // tests/frontend/component_test.cpp loads the whole file strictly.
+  const ConfigNode root = ConfigNode::load_file(GUST_SOURCE_DIR "/config/frontend.yaml");
+  const FrontendConfig c = FrontendConfig::load(root);
   const FrontendConfig d;
   EXPECT_EQ(c.validate(), "");
   EXPECT_DOUBLE_EQ(c.reference_dt, d.reference_dt);

@@ -1,0 +1,173 @@
+// FrontendComponent: the gust_frontend process around KinodynamicAstar and
+// ReplanStateMachine (REFERENCE.md §Front-end, §Replanning).
+//
+// Inputs
+//   goal (msg::Goal, latched): each valid goal is a new goal (PLAN, or REPLAN when moving).
+//     yaw / use_yaw are not used (the path's yaw follows its horizontal velocity).
+//   odometry (msg::Odometry, sensor): the newest sample with status OK or DEGRADED is the
+//     vehicle state (start of PLAN searches, goal-reached fallback). A tick without one
+//     received within `odometry_timeout_s` (receive time, bus clock), or, with
+//     `require_map`, before the first map, does nothing (a goal waits).
+//   external_force (msg::ExternalForce, command): only estimates with valid = true and
+//     status OK / DEGRADED are used; the state machine applies the per-axis dead band
+//     (replan.force_dead_band), the replan bound (replan.force_replan_threshold) and the
+//     jump stop (replan.force_jump_stop). The newest estimate per tick counts.
+//   occupancy_map (msg::OccupancyMap, latched): decoded into an OccupancyView (policy
+//     `map_policy`) and an InflatedViewChecker for search.inflation_radius. A map that
+//     does not parse is dropped and counted; the previous view stays in use.
+//   nmpc_status (msg::NmpcStatus, command): replan_request and consecutive_failures,
+//     taken only when the status is about the latest published path (path_id), so a
+//     request about a superseded path does not trigger again.
+//   nmpc_prediction (msg::NmpcPrediction, sensor): the predicted state at the tick time
+//     (linear interpolation between stages; acceleration = the stage's velocity slope)
+//     is the start of REPLAN searches; the last stage is the "predicted end" for goal
+//     reached; |reference(now) - prediction(now)| is the tracking error. Without a
+//     prediction covering now, odometry is used.
+// Outputs
+//   reference_path (msg::ReferencePath, latched): after every successful search; path_id
+//     +1 per published path; samples every reference_dt from the tick time (t_ns on the
+//     bus clock), p, v, total a (input + nominal force), yaw; nominal_force = the force the
+//     search assumed; reaches_goal false for partial paths. On entering HOLD a braking path
+//     is published (constant deceleration `hold_deceleration` from the predicted / measured
+//     state to rest, then `hold_duration_s` at rest), reaches_goal false.
+//   planner_status (msg::PlannerStatus, latched): on every transition, with the state,
+//     previous state, "reason: message", goal_id, path_id (latest published), replans and
+//     the last search time.
+// Rates: one tick every 1 / `tick_rate_hz` (20 Hz default) runs the state machine; a
+//   search it asks for runs inline in that tick. The path is checked against a new map at
+//   most replan.map_check_rate_hz, on every replan.map_check_stride-th sample ahead.
+// Time budget: one search is capped at search.time_budget_ms (50 ms default, one tick at
+//   20 Hz) of wall time; building the checker for a new map costs ~ occupied voxels x
+//   the ball's voxels (a few ms for a 12 x 12 x 6 m window at 0.1 m).
+// Parameters: FrontendComponentConfig (config/frontend.yaml). Malformed messages (NaN /
+//   inf fields, wrong sizes, bad maps) are dropped, counted (counters()) and warned about
+//   at most once a second; no handler throws.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "gust/core/bus.hpp"
+#include "gust/core/config.hpp"
+#include "gust/core/log.hpp"
+#include "gust/frontend/frontend_config.hpp"
+#include "gust/frontend/kinodynamic_astar.hpp"
+#include "gust/frontend/replan_state_machine.hpp"
+#include "gust/frontend/search_result.hpp"
+#include "gust/mapping/occupancy_view.hpp"
+#include "gust/msgs/messages.hpp"
+
+namespace gust::frontend {
+
+struct FrontendComponentConfig {
+  FrontendConfig frontend;  // `reference_dt`, `search`, `replan` (frontend_config.hpp)
+  double tick_rate_hz = 20.0;  // `tick_rate_hz`, in [1, 200]: state machine rate
+  // true: no search before the first occupancy_map (the safe default). false: plan in an
+  // empty unbounded world until a map arrives (bench / bring-up without mapping).
+  bool require_map = true;  // `require_map`
+  double odometry_timeout_s = 0.5;  // `odometry_timeout_s`, in [0.01, 10]
+  // m/s^2, per axis of the fastest axis, braking of the HOLD path; `hold_deceleration`,
+  // in (0, 30]. Below search.max_acc so the input stays feasible against a force.
+  double hold_deceleration = 1.5;
+  double hold_duration_s = 2.0;  // `hold_duration_s`, in [0.1, 60]: rest part of the HOLD path
+  mapping::OccupancyPolicy map_policy;  // section `map_policy` (occupancy_view.hpp)
+
+  // Empty when valid, else "field = value: must be rule" (frontend.validate() included).
+  std::string validate() const;
+  // Reads the whole file (top-level keys above); does not call finish(). Throws
+  // ConfigError naming the key.
+  static FrontendComponentConfig load(const ConfigNode& root);
+  static FrontendComponentConfig load_file(const std::string& path);  // load + finish
+};
+
+// Messages dropped or not used, per input.
+struct FrontendCounters {
+  uint64_t rejected_goals = 0;        // non-finite position / tolerance, negative tolerance
+  uint64_t rejected_odometry = 0;     // non-finite fields
+  uint64_t unusable_odometry = 0;     // status INITIALIZING / INVALID
+  uint64_t rejected_forces = 0;       // non-finite force
+  uint64_t unusable_forces = 0;       // valid = false or status not OK / DEGRADED
+  uint64_t rejected_maps = 0;         // parse failure (previous view kept)
+  uint64_t rejected_nmpc_status = 0;  // non-finite tracking error
+  uint64_t rejected_predictions = 0;  // < 2 stages, non-increasing times, non-finite
+  uint64_t maps = 0;                  // maps in use so far
+  uint64_t searches = 0;
+  uint64_t failed_searches = 0;
+  uint64_t paths = 0;                 // reference_path samples published (incl. HOLD paths)
+  uint64_t map_hits = 0;              // new maps that blocked the path ahead
+};
+
+class FrontendComponent {
+ public:
+  // Throws std::invalid_argument when config.validate() fails.
+  FrontendComponent(Bus& bus, const FrontendComponentConfig& config);
+  FrontendComponent(Bus& bus, const FrontendConfig& config);
+
+  PlannerState state() const { return fsm_.state(); }
+  const PlannerStatusView& status() const { return fsm_.status(); }
+  const FrontendCounters& counters() const { return counters_; }
+  uint32_t published_path_id() const { return path_id_; }
+  // The latest published path (empty before the first).
+  const SampledPath& current_path() const { return path_; }
+  const SearchSummary& last_search() const { return last_summary_; }
+  const FrontendComponentConfig& config() const { return config_; }
+
+ private:
+  void on_goal(const msg::Goal& m);
+  void on_odometry(const msg::Odometry& m);
+  void on_force(const msg::ExternalForce& m);
+  void on_map(const msg::OccupancyMap& m);
+  void on_nmpc_status(const msg::NmpcStatus& m);
+  void on_prediction(const msg::NmpcPrediction& m);
+  void on_tick();
+
+  // Prediction at `now`, when the stored prediction covers it.
+  bool predict(TimeNs now, VehicleState* state, Eigen::Vector3d* end) const;
+  bool map_hits_path(TimeNs now);
+  void run_search(const PlanRequest& request, TimeNs now);
+  void publish_path(const SampledPath& path, TimeNs now);
+  void publish_hold(TimeNs now, const VehicleState& from);
+  void publish_status(const Transition& t, bool initial = false);
+  void warn(const std::string& what);
+
+  Bus& bus_;
+  FrontendComponentConfig config_;
+  KinodynamicAstar astar_;
+  ReplanStateMachine fsm_;
+  Publisher<msg::ReferencePath> path_pub_;
+  Publisher<msg::PlannerStatus> status_pub_;
+
+  // Map: the view and the checker that points into it, replaced together.
+  std::unique_ptr<mapping::OccupancyView> view_;
+  std::unique_ptr<CollisionChecker> checker_;
+  AnalyticCollisionChecker empty_world_;  // require_map = false and no map yet
+  bool map_unchecked_ = false;            // a map arrived since the last path check
+  TimeNs last_map_check_ = 0;
+  bool map_checked_before_ = false;
+
+  // Newest inputs.
+  std::optional<GoalInput> pending_goal_;
+  bool have_odometry_ = false;
+  TimeNs odometry_received_ = 0;
+  VehicleState odometry_;
+  double odometry_yaw_ = 0.0;
+  bool force_pending_ = false;
+  Eigen::Vector3d force_ = Eigen::Vector3d::Zero();
+  bool nmpc_replan_request_ = false;
+  uint32_t nmpc_failures_ = 0;
+  std::string nmpc_reason_;
+  std::optional<msg::NmpcPrediction> prediction_;
+
+  // Outputs.
+  SearchResult result_;  // scratch of the last search
+  SearchSummary last_summary_;
+  SampledPath path_;     // latest published (planned or HOLD) path
+  uint32_t path_id_ = 0;
+  uint32_t path_seq_ = 0, status_seq_ = 0;
+  FrontendCounters counters_;
+  RateLimiter warn_limiter_{kNsPerSec};
+};
+
+}  // namespace gust::frontend

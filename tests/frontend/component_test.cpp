@@ -1,0 +1,392 @@
+// FrontendComponent on a LockstepBus with hand-made inputs: a real occupancy_map (MapBuilder
+// insertion of synthetic tree points, serialize_window) and scripted goal / odometry /
+// external_force / nmpc_* messages; checks the published reference_path and the
+// planner_status transitions with their reasons.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "forest_map.hpp"
+#include "gust/core/lockstep_bus.hpp"
+#include "gust/frontend/frontend_component.hpp"
+
+namespace gust::frontend {
+namespace {
+
+using test_worlds::Tree;
+
+const Eigen::Vector3d kStart(0.0, 0.0, 1.0);
+const Eigen::Vector3d kGoal(5.0, 0.0, 1.0);
+const Tree kTree{{2.5, 0.0}, 0.3, 4.0};  // on the straight line start -> goal
+const Eigen::Vector3d kWindowCenter(2.5, 0.0, 1.5), kWindowHalf(4.5, 3.5, 2.0);
+
+// The map the mapping component would publish after one scan of `trees` (+ ground).
+msg::OccupancyMap make_map(const std::vector<Tree>& trees, uint64_t revision) {
+  mapping::MapBuilderConfig cfg;
+  cfg.resolution = 0.1;
+  cfg.max_range = kWindowHalf.norm() + 1.0;
+  cfg.max_clearing_range = cfg.max_range;
+  cfg.window_half_extent = kWindowHalf;
+  cfg.prune_outside_window = false;
+  mapping::MapBuilder builder(cfg);
+  std::vector<Eigen::Vector3f> pts;
+  for (const Eigen::Vector3d& p : test_worlds::forest_surface_points(trees, kWindowCenter, kWindowHalf))
+    pts.push_back((p - kWindowCenter).cast<float>());
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = kWindowCenter;
+  EXPECT_TRUE(builder.insert(pts, pose, 1).accepted);
+  const mapping::MapSnapshot s = builder.serialize_window(kWindowCenter);
+  msg::OccupancyMap m;
+  m.header(msgs::make_header(s.stamp, 0, "world"));
+  m.revision(revision);
+  m.resolution(s.resolution);
+  m.min_bound(msgs::to_msg(s.min_bound));
+  m.max_bound(msgs::to_msg(s.max_bound));
+  m.center(msgs::to_msg(s.center));
+  m.octomap_binary(s.octomap_binary);
+  return m;
+}
+
+const msg::OccupancyMap& one_tree_map() {
+  static const msg::OccupancyMap m = make_map({kTree}, 1);
+  return m;
+}
+
+Eigen::Vector3d pos(const msg::PathSample& s) { return msgs::to_eigen(s.position()); }
+
+// Smallest horizontal distance from the path's samples to the tree's surface.
+double clearance(const msg::ReferencePath& path, const Tree& tree) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& s : path.samples())
+    d = std::min(d, (pos(s).head<2>() - tree.center).norm() - tree.radius);
+  return d;
+}
+
+class FrontendOnBus : public ::testing::Test {
+ protected:
+  LockstepBus bus;
+  std::unique_ptr<FrontendComponent> fe;
+  std::vector<msg::ReferencePath> paths;
+  std::vector<msg::PlannerStatus> statuses;
+  Publisher<msg::Goal> goal_pub;
+  Publisher<msg::Odometry> odom_pub;
+  Publisher<msg::ExternalForce> force_pub;
+  Publisher<msg::OccupancyMap> map_pub;
+  Publisher<msg::NmpcStatus> nmpc_status_pub;
+  Publisher<msg::NmpcPrediction> prediction_pub;
+  Eigen::Vector3d odom_p = kStart;
+  double odom_x_override = 0.0;
+  bool odom_nan = false;
+
+  void SetUp() override { start(FrontendComponentConfig{}); }
+
+  void start(const FrontendComponentConfig& config) {
+    fe = std::make_unique<FrontendComponent>(bus, config);
+    bus.subscribe<msg::ReferencePath>("reference_path", [this](const msg::ReferencePath& m) { paths.push_back(m); });
+    bus.subscribe<msg::PlannerStatus>("planner_status", [this](const msg::PlannerStatus& m) { statuses.push_back(m); });
+    goal_pub = bus.advertise<msg::Goal>("goal");
+    odom_pub = bus.advertise<msg::Odometry>("odometry");
+    force_pub = bus.advertise<msg::ExternalForce>("external_force");
+    map_pub = bus.advertise<msg::OccupancyMap>("occupancy_map");
+    nmpc_status_pub = bus.advertise<msg::NmpcStatus>("nmpc_status");
+    prediction_pub = bus.advertise<msg::NmpcPrediction>("nmpc_prediction");
+    bus.timer(20 * kNsPerMs, [this] {  // 50 Hz odometry of a vehicle standing at odom_p
+      msg::Odometry o;
+      o.header(msgs::make_header(bus.now(), 0, "world"));
+      o.position(msgs::to_msg(odom_p));
+      if (odom_nan) o.position().x(std::nan(""));
+      o.orientation().w(1.0);
+      o.status(msg::ESTIMATE_OK);
+      odom_pub.publish(o);
+    });
+  }
+  void run(double s) { bus.run_for(from_sec(s)); }
+  void send_goal(const Eigen::Vector3d& p, uint32_t id = 3) {
+    msg::Goal g;
+    g.header(msgs::make_header(bus.now(), 0, "world"));
+    g.id(id);
+    g.x(p.x());
+    g.y(p.y());
+    g.z(p.z());
+    goal_pub.publish(g);
+  }
+  void send_force(const Eigen::Vector3d& f, bool valid = true) {
+    msg::ExternalForce m;
+    m.header(msgs::make_header(bus.now(), 0, "world"));
+    m.force(msgs::to_msg(f));
+    m.valid(valid);
+    m.status(valid ? msg::ESTIMATE_OK : msg::ESTIMATE_INVALID);
+    force_pub.publish(m);
+  }
+  void send_nmpc_status(uint32_t path_id, bool replan, const std::string& reason) {
+    msg::NmpcStatus m;
+    m.header(msgs::make_header(bus.now(), 0, "world"));
+    m.health(msg::NMPC_OK);
+    m.path_id(path_id);
+    m.replan_request(replan);
+    m.reason(reason);
+    nmpc_status_pub.publish(m);
+  }
+  std::vector<msg::PlannerState> states() const {
+    std::vector<msg::PlannerState> s;
+    for (const auto& m : statuses) s.push_back(m.state());
+    return s;
+  }
+  // Goal + odometry + the one-tree map -> the first path, state EXECUTE.
+  void to_execute() {
+    map_pub.publish(one_tree_map());
+    send_goal(kGoal);
+    run(0.3);
+    ASSERT_EQ(paths.size(), 1u);
+    ASSERT_EQ(fe->state(), PlannerState::kExecute);
+  }
+};
+
+TEST_F(FrontendOnBus, PlansAroundTheTreeToTheGoalOnceAMapArrives) {
+  send_goal(kGoal);
+  run(0.5);
+  EXPECT_TRUE(paths.empty()) << "require_map: no search before the first map";
+  EXPECT_EQ(fe->state(), PlannerState::kWaitGoal);
+
+  map_pub.publish(one_tree_map());
+  run(0.3);
+  ASSERT_EQ(paths.size(), 1u);
+  const msg::ReferencePath& p = paths.front();
+  EXPECT_EQ(p.path_id(), 1u);
+  EXPECT_EQ(p.goal_id(), 3u);
+  EXPECT_TRUE(p.reaches_goal());
+  EXPECT_DOUBLE_EQ(p.dt(), 0.05);
+  EXPECT_EQ(msgs::to_eigen(p.nominal_force()), Eigen::Vector3d::Zero());
+  ASSERT_GT(p.samples().size(), 20u);
+  EXPECT_LT((pos(p.samples().front()) - kStart).norm(), 1e-9);
+  EXPECT_LT((pos(p.samples().back()) - kGoal).norm(), 0.02);
+  EXPECT_EQ(p.samples().front().t_ns(), p.header().stamp_ns());
+  for (size_t k = 1; k < p.samples().size(); ++k)
+    EXPECT_EQ(p.samples()[k].t_ns() - p.samples()[k - 1].t_ns(), 50 * kNsPerMs) << k;
+  // The straight line runs through the tree; the path keeps the 0.3 m body clear of it
+  // (less the spacing between checked points, 0.058 m).
+  EXPECT_GT(clearance(p, kTree), 0.3 - 0.06) << "closest approach to the tree surface";
+  for (const auto& s : p.samples()) {
+    EXPECT_LE(std::abs(s.velocity().x()), 2.0 + 1e-9);
+    EXPECT_LE(std::abs(s.velocity().y()), 2.0 + 1e-9);
+  }
+
+  EXPECT_EQ(states(), (std::vector<msg::PlannerState>{msg::PLANNER_WAIT_GOAL, msg::PLANNER_PLAN,
+                                                      msg::PLANNER_EXECUTE}));
+  EXPECT_EQ(statuses[1].reason(), "new_goal: goal 3 at (5, 0, 1)");
+  EXPECT_EQ(statuses[1].previous(), msg::PLANNER_WAIT_GOAL);
+  EXPECT_EQ(statuses[2].reason().rfind("path_found: path of ", 0), 0u) << statuses[2].reason();
+  EXPECT_EQ(statuses[2].path_id(), 1u);
+  EXPECT_EQ(statuses[2].goal_id(), 3u);
+  EXPECT_GT(statuses[2].search_ms(), 0.0);
+  EXPECT_EQ(fe->counters().searches, 1u);
+  EXPECT_EQ(fe->counters().maps, 1u);
+}
+
+TEST_F(FrontendOnBus, ForceBeyondTheBoundReplansWithThatForce) {
+  to_execute();
+  send_force({0.0, 0.3, 0.0});  // inside the 0.5 m/s^2 dead band: accepted as 0
+  run(0.2);
+  send_force({0.0, 4.0, 0.0}, /*valid=*/false);  // the estimator says do not use
+  run(0.2);
+  EXPECT_EQ(paths.size(), 1u);
+  EXPECT_EQ(fe->state(), PlannerState::kExecute);
+  EXPECT_EQ(fe->counters().unusable_forces, 1u);
+
+  send_force({0.0, 1.2, 0.0});
+  run(0.2);
+  ASSERT_EQ(paths.size(), 2u);
+  ASSERT_GE(statuses.size(), 5u);
+  const msg::PlannerStatus& replan = statuses[statuses.size() - 2];
+  EXPECT_EQ(replan.state(), msg::PLANNER_REPLAN);
+  EXPECT_EQ(replan.previous(), msg::PLANNER_EXECUTE);
+  EXPECT_EQ(replan.reason(), "force_changed: force changed by 1.2 m/s^2 on y (> 0.5)");
+  EXPECT_EQ(statuses.back().state(), msg::PLANNER_EXECUTE);
+  EXPECT_EQ(statuses.back().replans(), 1u);
+  const msg::ReferencePath& p = paths.back();
+  EXPECT_EQ(p.path_id(), 2u);
+  EXPECT_EQ(msgs::to_eigen(p.nominal_force()), Eigen::Vector3d(0.0, 1.2, 0.0));
+  EXPECT_LT((pos(p.samples().back()) - kGoal).norm(), 0.02);
+  EXPECT_GT(clearance(p, kTree), 0.3 - 0.06);
+  // The vehicle stood still (no prediction): the replan starts at the odometry.
+  EXPECT_LT((pos(p.samples().front()) - kStart).norm(), 1e-9);
+}
+
+TEST_F(FrontendOnBus, NewObstacleOnThePathReplansAroundIt) {
+  to_execute();
+  map_pub.publish(one_tree_map());  // the same map again: the path stays free
+  run(0.2);
+  EXPECT_EQ(paths.size(), 1u);
+  EXPECT_EQ(fe->counters().map_hits, 0u);
+
+  // A second tree where the path will be in ~1.5 s.
+  const auto& samples = paths.front().samples();
+  const Eigen::Vector3d block = pos(samples[std::min<size_t>(samples.size() / 3, 30)]);
+  ASSERT_GT((block - kStart).norm(), 1.0);
+  const Tree second{block.head<2>(), 0.25, 4.0};
+  map_pub.publish(make_map({kTree, second}, 2));
+  run(0.2);
+  EXPECT_EQ(fe->counters().map_hits, 1u);
+  ASSERT_EQ(paths.size(), 2u);
+  const msg::PlannerStatus& replan = statuses[statuses.size() - 2];
+  EXPECT_EQ(replan.state(), msg::PLANNER_REPLAN);
+  EXPECT_EQ(replan.reason(), "path_hit_by_map: the newest map blocks the path ahead");
+  EXPECT_EQ(statuses.back().state(), msg::PLANNER_EXECUTE);
+  EXPECT_GT(clearance(paths.back(), second), 0.3 - 0.06);
+  EXPECT_GT(clearance(paths.back(), kTree), 0.3 - 0.06);
+  EXPECT_LT(clearance(paths.front(), second), 0.0) << "the old path ran through the new tree";
+}
+
+TEST_F(FrontendOnBus, NmpcReplanRequestReplansFromThePredictedState) {
+  to_execute();
+  send_nmpc_status(99, true, "about another path");  // not the latest path: ignored
+  run(0.2);
+  EXPECT_EQ(paths.size(), 1u);
+
+  // The NMPC predicts the vehicle at x = 0.6 m moving at 1 m/s along x.
+  msg::NmpcPrediction pred;
+  const TimeNs t0 = bus.now();
+  pred.header(msgs::make_header(t0, 0, "world"));
+  pred.path_id(1);
+  pred.dt(0.05);
+  for (int k = 0; k <= 20; ++k) {
+    msg::NmpcStage s;
+    s.t_ns(t0 + k * 50 * kNsPerMs);
+    s.position(msgs::to_msg(Eigen::Vector3d(0.6 + 0.05 * k, 0.0, 1.0)));
+    s.velocity(msgs::to_msg(Eigen::Vector3d(1.0, 0.0, 0.0)));
+    pred.stages().push_back(s);
+  }
+  prediction_pub.publish(pred);
+  send_nmpc_status(1, true, "corridor infeasible");
+  run(0.06);
+  ASSERT_EQ(paths.size(), 2u);
+  const msg::PlannerStatus& replan = statuses[statuses.size() - 2];
+  EXPECT_EQ(replan.state(), msg::PLANNER_REPLAN);
+  EXPECT_EQ(replan.reason(), "nmpc_replan_request: NMPC asked for a replan: corridor infeasible");
+  const msg::PathSample& first = paths.back().samples().front();
+  const double dt = to_sec(first.t_ns() - t0);
+  EXPECT_GT(dt, 0.0);
+  EXPECT_NEAR(first.position().x(), 0.6 + dt, 1e-6);
+  EXPECT_NEAR(first.position().y(), 0.0, 1e-9);
+  EXPECT_NEAR(first.velocity().x(), 1.0, 1e-9);
+  EXPECT_LT((pos(paths.back().samples().back()) - kGoal).norm(), 0.02);
+}
+
+TEST_F(FrontendOnBus, GoalReachedGoesToDoneAndANewGoalPlansAgain) {
+  to_execute();
+  odom_p = kGoal + Eigen::Vector3d(0.05, 0.0, 0.0);  // within the 0.15 m default tolerance
+  run(0.2);
+  EXPECT_EQ(fe->state(), PlannerState::kDone);
+  ASSERT_FALSE(statuses.empty());
+  EXPECT_EQ(statuses.back().state(), msg::PLANNER_DONE);
+  EXPECT_EQ(statuses.back().reason(), "goal_reached: predicted end 0.05 m from goal 3");
+  EXPECT_EQ(paths.size(), 1u);
+
+  send_goal(kStart, 4);
+  run(0.2);
+  ASSERT_EQ(paths.size(), 2u);
+  EXPECT_EQ(paths.back().goal_id(), 4u);
+  EXPECT_EQ(statuses[statuses.size() - 2].previous(), msg::PLANNER_DONE);
+  EXPECT_EQ(statuses[statuses.size() - 2].state(), msg::PLANNER_PLAN);
+  EXPECT_LT((pos(paths.back().samples().back()) - kStart).norm(), 0.02);
+}
+
+TEST_F(FrontendOnBus, ForceJumpHoldsWithABrakingPath) {
+  to_execute();
+  send_force({0.0, 0.0, 0.0});
+  run(0.1);
+  send_force({11.0, 0.0, 0.0});
+  run(0.1);
+  EXPECT_EQ(fe->state(), PlannerState::kHold);
+  EXPECT_EQ(statuses.back().state(), msg::PLANNER_HOLD);
+  EXPECT_EQ(statuses.back().reason(), "force_jump: force estimate jumped by 11 m/s^2 on x (> 10)");
+  ASSERT_EQ(paths.size(), 2u);
+  const msg::ReferencePath& hold = paths.back();
+  EXPECT_EQ(hold.path_id(), 2u);
+  EXPECT_EQ(statuses.back().path_id(), 2u);
+  EXPECT_FALSE(hold.reaches_goal());
+  // At rest already: the whole HOLD path stays at the vehicle, hold_duration_s long.
+  EXPECT_EQ(hold.samples().size(), 41u);
+  for (const auto& s : hold.samples()) {
+    EXPECT_LT((pos(s) - kStart).norm(), 1e-12);
+    EXPECT_EQ(msgs::to_eigen(s.velocity()), Eigen::Vector3d::Zero());
+  }
+}
+
+TEST_F(FrontendOnBus, MalformedInputsAreDroppedAndCounted) {
+  map_pub.publish(one_tree_map());
+  run(0.1);
+  send_goal(Eigen::Vector3d(std::nan(""), 0.0, 1.0));
+  msg::Goal bad_tol;
+  bad_tol.x(1.0);
+  bad_tol.tolerance(-1.0);
+  goal_pub.publish(bad_tol);
+  run(0.2);
+  EXPECT_EQ(fe->counters().rejected_goals, 2u);
+  EXPECT_EQ(fe->state(), PlannerState::kWaitGoal);
+  EXPECT_EQ(statuses.size(), 1u) << "only the initial WAIT_GOAL";
+
+  odom_nan = true;
+  run(0.1);
+  EXPECT_GE(fe->counters().rejected_odometry, 4u);
+  odom_nan = false;
+
+  msg::OccupancyMap broken = one_tree_map();
+  broken.octomap_binary().resize(broken.octomap_binary().size() / 2);  // truncated stream
+  map_pub.publish(broken);
+  msg::NmpcPrediction one_stage;
+  one_stage.stages().resize(1);
+  prediction_pub.publish(one_stage);
+  send_force({std::nan(""), 0.0, 0.0});
+  run(0.1);
+  EXPECT_EQ(fe->counters().rejected_maps, 1u);
+  EXPECT_EQ(fe->counters().maps, 1u);
+  EXPECT_EQ(fe->counters().rejected_predictions, 1u);
+  EXPECT_EQ(fe->counters().rejected_forces, 1u);
+
+  // The previous map is still in use: the path avoids its tree.
+  send_goal(kGoal);
+  run(0.2);
+  ASSERT_EQ(paths.size(), 1u);
+  EXPECT_GT(clearance(paths.front(), kTree), 0.3 - 0.06);
+}
+
+TEST(FrontendComponentConfig, ShippedFileLoadsStrictlyWithTheDefaults) {
+  const auto c = FrontendComponentConfig::load_file(GUST_SOURCE_DIR "/config/frontend.yaml");
+  const FrontendComponentConfig d;
+  EXPECT_EQ(c.validate(), "");
+  EXPECT_DOUBLE_EQ(c.tick_rate_hz, d.tick_rate_hz);
+  EXPECT_EQ(c.require_map, d.require_map);
+  EXPECT_DOUBLE_EQ(c.odometry_timeout_s, d.odometry_timeout_s);
+  EXPECT_DOUBLE_EQ(c.hold_deceleration, d.hold_deceleration);
+  EXPECT_DOUBLE_EQ(c.hold_duration_s, d.hold_duration_s);
+  EXPECT_EQ(c.map_policy.unknown_in_window, d.map_policy.unknown_in_window);
+  EXPECT_EQ(c.map_policy.outside_window, d.map_policy.outside_window);
+  EXPECT_DOUBLE_EQ(c.frontend.search.time_budget_ms, d.frontend.search.time_budget_ms);
+}
+
+TEST(FrontendComponentConfig, BadValuesNameTheKey) {
+  auto error = [](const std::string& yaml) {
+    try {
+      const ConfigNode root = ConfigNode::load_string(yaml, "frontend.yaml");
+      FrontendComponentConfig::load(root);
+      root.finish();
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("tick_rate_hz: 0.5\n").find("key 'tick_rate_hz'"), std::string::npos);
+  EXPECT_NE(error("hold_deceleration: 0\n").find("key 'hold_deceleration'"), std::string::npos);
+  EXPECT_NE(error("map_policy:\n  outside_window: maybe\n").find("map_policy.outside_window"), std::string::npos);
+  EXPECT_NE(error("tick_rate: 20\n").find("tick_rate"), std::string::npos);
+  FrontendComponentConfig c;
+  c.hold_duration_s = 0.0;
+  EXPECT_EQ(c.validate(), "hold_duration_s = 0: must be in [0.1, 60] s");
+  LockstepBus bus;
+  EXPECT_THROW((FrontendComponent{bus, c}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gust::frontend
