@@ -273,6 +273,82 @@ TEST_F(FrontendOnBus, NmpcReplanRequestReplansFromThePredictedState) {
   EXPECT_LT((pos(paths.back().samples().back()) - kGoal).norm(), 0.02);
 }
 
+// Stages every 50 ms for 1 s from now, from p at constant velocity v.
+msg::NmpcPrediction straight_prediction(TimeNs t0, const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+  msg::NmpcPrediction pred;
+  pred.header(msgs::make_header(t0, 0, "world"));
+  pred.path_id(1);
+  pred.dt(0.05);
+  for (int k = 0; k <= 20; ++k) {
+    msg::NmpcStage s;
+    s.t_ns(t0 + k * 50 * kNsPerMs);
+    s.position(msgs::to_msg(p + v * 0.05 * k));
+    s.velocity(msgs::to_msg(v));
+    pred.stages().push_back(s);
+  }
+  return pred;
+}
+
+TEST_F(FrontendOnBus, NmpcFailuresAndTrackingErrorReplan) {
+  to_execute();
+  msg::NmpcStatus failing;
+  failing.path_id(1);
+  failing.health(msg::NMPC_FAILED);
+  failing.consecutive_failures(2);  // not more than max_nmpc_failures (2)
+  failing.reason("QP infeasible");
+  nmpc_status_pub.publish(failing);
+  run(0.1);
+  EXPECT_EQ(fe->state(), PlannerState::kExecute);
+  failing.consecutive_failures(3);
+  nmpc_status_pub.publish(failing);
+  run(0.06);
+  ASSERT_EQ(paths.size(), 2u);
+  EXPECT_EQ(statuses[statuses.size() - 2].reason(), "nmpc_failures: 3 consecutive NMPC failures (> 2): QP infeasible");
+  EXPECT_EQ(statuses.back().state(), msg::PLANNER_EXECUTE);
+
+  // The prediction 1.3 m to the side of the reference (and of the odometry, < 2 m).
+  run(0.3);  // past min_replan_interval_s after the last replan
+  const Eigen::Vector3d side(0.0, 1.3, 1.0);
+  prediction_pub.publish(straight_prediction(bus.now(), side, Eigen::Vector3d::Zero()));
+  run(0.06);
+  ASSERT_EQ(paths.size(), 3u);
+  const std::string reason = statuses[statuses.size() - 2].reason();
+  EXPECT_EQ(reason.rfind("tracking_error: reference 1.", 0), 0u) << reason;
+  EXPECT_LT((pos(paths.back().samples().front()) - side).norm(), 1e-9) << "replans from the prediction";
+}
+
+TEST_F(FrontendOnBus, FailedReplanAfterAMapHitBrakesToAHold) {
+  to_execute();
+  // The NMPC predicts the vehicle moving at 1 m/s along x; a new tree right ahead of it
+  // blocks the path and leaves no free start.
+  const TimeNs t0 = bus.now();
+  prediction_pub.publish(straight_prediction(t0, {0.0, 0.0, 1.0}, {1.0, 0.0, 0.0}));
+  map_pub.publish(make_map({kTree, Tree{{0.45, 0.0}, 0.3, 4.0}}, 2));
+  run(0.06);
+  EXPECT_EQ(fe->state(), PlannerState::kHold);
+  ASSERT_GE(statuses.size(), 5u);
+  EXPECT_EQ(statuses[statuses.size() - 2].reason(), "path_hit_by_map: the newest map blocks the path ahead");
+  EXPECT_EQ(statuses.back().reason().rfind("unsafe_replan_failed: current path unsafe and the replan failed "
+                                           "(kStartInCollision",
+                                           0),
+            0u)
+      << statuses.back().reason();
+  ASSERT_EQ(paths.size(), 2u);
+  const msg::ReferencePath& hold = paths.back();
+  EXPECT_FALSE(hold.reaches_goal());
+  EXPECT_EQ(statuses.back().path_id(), hold.path_id());
+  // Braking at hold_deceleration (1.5 m/s^2) from 1 m/s: 2/3 s, 1/3 m, then at rest.
+  const double dt0 = to_sec(hold.samples().front().t_ns() - t0);
+  const Eigen::Vector3d p0(dt0, 0.0, 1.0);
+  EXPECT_LT((pos(hold.samples().front()) - p0).norm(), 1e-9);
+  EXPECT_NEAR(hold.samples().front().velocity().x(), 1.0, 1e-9);
+  EXPECT_NEAR(hold.samples().front().acceleration().x(), -1.5, 1e-9);
+  EXPECT_LT((pos(hold.samples().back()) - (p0 + Eigen::Vector3d(1.0 / 3.0, 0, 0))).norm(), 1e-9);
+  EXPECT_EQ(msgs::to_eigen(hold.samples().back().velocity()), Eigen::Vector3d::Zero());
+  for (size_t k = 1; k < hold.samples().size(); ++k)
+    EXPECT_LE(hold.samples()[k].velocity().x(), hold.samples()[k - 1].velocity().x());
+}
+
 TEST_F(FrontendOnBus, GoalReachedGoesToDoneAndANewGoalPlansAgain) {
   to_execute();
   odom_p = kGoal + Eigen::Vector3d(0.05, 0.0, 0.0);  // within the 0.15 m default tolerance

@@ -328,6 +328,7 @@ void FrontendComponent::run_search(const PlanRequest& request, TimeNs now) {
   problem.start_yaw = request.replan && !path_.points.empty() ? yaw_at(path_, now) : odometry_yaw_;
   const CollisionChecker& checker = checker_ ? *checker_ : empty_world_;
   last_summary_ = astar_.search(problem, checker, &result_);
+  map_unchecked_ = false;  // the new path is planned on the newest map
   ++counters_.searches;
   if (!last_summary_.usable) {
     ++counters_.failed_searches;
