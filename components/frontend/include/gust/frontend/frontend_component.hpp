@@ -95,7 +95,7 @@ struct FrontendCounters {
   uint64_t maps = 0;                  // maps in use so far
   uint64_t searches = 0;
   uint64_t failed_searches = 0;
-  uint64_t paths = 0;                 // reference_path samples published (incl. HOLD paths)
+  uint64_t paths = 0;                 // reference_path messages published (incl. HOLD paths)
   uint64_t map_hits = 0;              // new maps that blocked the path ahead
 };
 
