@@ -12,3 +12,11 @@ add_library(gust_corridor_lib
 )
 target_include_directories(gust_corridor_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gust_corridor_lib PUBLIC Eigen3::Eigen gust_core PRIVATE gust_warnings)
+
+# The component (bus + messages), only when the DDS types are built.
+if(TARGET gust_msgs)
+  add_library(gust_corridor_component src/corridor_component.cpp)
+  target_include_directories(gust_corridor_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(gust_corridor_component PUBLIC gust_corridor_lib gust_msgs gust_occupancy_view
+    PRIVATE gust_warnings)
+endif()
