@@ -1,6 +1,10 @@
 # gust_force_estimator: external force (world frame, mass-normalised) and IMU-rate
-# odometry from imu, rotor_speeds and pose_measurement. Every key under `estimator` is
-# optional; the values below are the defaults (the simulator's hummingbird and sensors).
+# odometry from imu, rotor_speeds and pose_measurement. Every key is optional; the values
+# below are the defaults (the simulator's hummingbird and sensors). Another vehicle needs
+# its own vehicle section (e.g. the payload scenario's 1.13 kg: vehicle: {mass_kg: 1.13}).
+#
+# Component (ForceEstimatorComponentConfig), top level:
+#   odometry_decimation: 1         # [1, 100]: publish odometry every N-th IMU sample
 estimator:
   vehicle:
     mass_kg: 0.745                 # nominal mass: forces are per this mass

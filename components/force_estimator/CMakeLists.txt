@@ -16,3 +16,11 @@ if(TARGET gust_sim_lib)
   target_link_libraries(gust_force_estimator_sim PUBLIC gust_force_estimator_lib gust_sim_lib
     PRIVATE gust_warnings)
 endif()
+
+# The component (DDS message types, Bus): the gust_force_estimator process's core.
+if(TARGET gust_msgs)
+  add_library(gust_force_estimator_component src/force_estimator_component.cpp)
+  target_include_directories(gust_force_estimator_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(gust_force_estimator_component PUBLIC gust_force_estimator_lib gust_msgs
+    PRIVATE gust_warnings)
+endif()
