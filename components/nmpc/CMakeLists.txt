@@ -2,7 +2,10 @@
 # interior-point QP solver, the forward-reachable-set safe ellipsoids and the SQP-RTI
 # solver. Eigen + gust_core only.
 add_library(gust_nmpc_lib
+  src/frs.cpp
   src/model.cpp
+  src/nmpc_config.cpp
+  src/nmpc_solver.cpp
 )
 target_include_directories(gust_nmpc_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gust_nmpc_lib PUBLIC gust_core Eigen3::Eigen PRIVATE gust_warnings)

@@ -15,7 +15,8 @@ namespace gust::nmpc {
 namespace {
 
 template <int NX, int NU, int NC, int N>
-OcpQp<NX, NU, NC, N> random_qp(std::mt19937& rng, int nc, bool infeasible_rows) {
+OcpQp<NX, NU, NC, N> random_qp(std::mt19937& rng, int nc, bool infeasible_rows,
+                               bool lifted = false) {
   using Qp = OcpQp<NX, NU, NC, N>;
   std::normal_distribution<double> g(0.0, 1.0);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -28,6 +29,13 @@ OcpQp<NX, NU, NC, N> random_qp(std::mt19937& rng, int nc, bool infeasible_rows) 
     for (int i = 0; i < NX; ++i)
       for (int j = 0; j < NU; ++j) s.B(i, j) = 0.3 * g(rng);
     for (int i = 0; i < NX; ++i) s.b[i] = 0.1 * g(rng);
+    if (lifted) {
+      // The NMPC's input-rate lifting: the last NU states copy the previous input.
+      s.A.template rightCols<NU>().setZero();
+      s.A.template bottomRows<NU>().setZero();
+      s.B.template bottomRows<NU>().setIdentity();
+      s.b.template tail<NU>().setZero();
+    }
     Eigen::Matrix<double, NX + NU, NX + NU> l;
     for (int i = 0; i < NX + NU; ++i)
       for (int j = 0; j < NX + NU; ++j) l(i, j) = g(rng);
@@ -198,7 +206,8 @@ DenseCheck<NX, NU, NC, N> dense_check(const OcpQp<NX, NU, NC, N>& qp,
 }
 
 template <int NX, int NU, int NC, int N>
-void check_random_qps(int trials, int nc, bool infeasible_rows, unsigned seed) {
+void check_random_qps(int trials, int nc, bool infeasible_rows, unsigned seed,
+                      bool lifted = false) {
   std::mt19937 rng(seed);
   // Tight complementarity so that weakly active rows (lam and margin both small) are
   // resolved to ~sqrt(mu) in the primal.
@@ -209,7 +218,7 @@ void check_random_qps(int trials, int nc, bool infeasible_rows, unsigned seed) {
   OcpQpSolution<NX, NU, NC, N> sol;
   int total_active = 0, total_violated = 0;
   for (int t = 0; t < trials; ++t) {
-    const auto qp = random_qp<NX, NU, NC, N>(rng, nc, infeasible_rows);
+    const auto qp = random_qp<NX, NU, NC, N>(rng, nc, infeasible_rows, lifted);
     const QpSummary summary = solver.solve(qp, &sol);
     ASSERT_TRUE(summary.usable()) << "trial " << t << ": " << to_string(summary.termination);
     EXPECT_LT(summary.iterations, 40);
@@ -239,6 +248,12 @@ TEST(OcpQpSolver, SmallRandomQpsWithContradictingSoftRowsMatchDenseKkt) {
 TEST(OcpQpSolver, NmpcSizedRandomQpsMatchDenseKkt) {
   // The NMPC's sizes: 13 states (9 + previous input), 4 inputs, 16 rows, N = 20.
   check_random_qps<13, 4, 16, 20>(4, 16, true, 13);
+}
+
+TEST(OcpQpSolver, LiftedInputRateStructureMatchesDenseKkt) {
+  // A = [Ad 0; 0 0], B = [Bd; I] takes the reduced Riccati path.
+  check_random_qps<5, 2, 4, 6>(30, 4, true, 16, true);
+  check_random_qps<13, 4, 16, 20>(3, 16, true, 17, true);
 }
 
 TEST(OcpQpSolver, UnconstrainedQpIsOneRiccatiSolve) {

@@ -170,9 +170,18 @@ class OcpQpSolver {
     MatXX Qt, P;  // modified Hessian; P: cost-to-go Hessian at this stage
     MatUX St, Se, K;
     MatUU Rt;
-    Eigen::LLT<MatUU> chol;
+    MatUU re_chol;  // Cholesky factor of R + B'PB of the Riccati step
     VecX p;
     VecU kff;
+    VecX defect;  // A x + B u + b - x_{k+1} at the current point
+    // Columns of C (and D) holding a nonzero in some used row: the rank-one updates and
+    // row values touch only these (corridor rows act on 3 of 13 states).
+    std::array<int, NX> ccols{};
+    std::array<int, NU> dcols{};
+    int nccols = 0, ndcols = 0;
+    // A = [Ad 0; 0 0], B = [Bd; I] with the last NU states a copy of the previous input
+    // (input-rate costs): the Riccati step then works on the NX - NU dynamic states.
+    bool lifted = false;
   };
   struct Workspace {
     std::array<StageWork, N + 1> st;
@@ -180,8 +189,11 @@ class OcpQpSolver {
 
   double row_value(const Qp& qp, int k, int i, const VecX& x, const VecU& u) const;
   void setup_rows(const Qp& qp, Solution* sol);
-  void factorize(const Qp& qp);
-  void solve_newton(const Qp& qp, const Solution& sol);
+  bool factorize(const Qp& qp);  // false: a Riccati block lost definiteness
+  static bool cholesky(const MatUU& m, MatUU* l);
+  template <int C>
+  static void chol_solve(const MatUU& l, Eigen::Matrix<double, NU, C>* b);
+  void solve_newton(const Qp& qp);
   void row_deltas(const Qp& qp, bool affine);
   double max_step() const;
   void write_multipliers(const Qp& qp, Solution* sol) const;
@@ -203,8 +215,10 @@ double OcpQpSolver<NX, NU, NC, N>::row_value(const Qp& qp, int k, int i, const V
   }
   const int c = i - w.nb;
   const auto& s = qp.stage[k];
-  double v = s.C.row(c).dot(x);
-  if (k < N) v += s.D.row(c).dot(u);
+  double v = 0;
+  for (int a = 0; a < w.nccols; ++a) v += s.C(c, w.ccols[a]) * x[w.ccols[a]];
+  if (k < N)
+    for (int a = 0; a < w.ndcols; ++a) v += s.D(c, w.dcols[a]) * u[w.dcols[a]];
   return v;
 }
 
@@ -233,6 +247,19 @@ void OcpQpSolver<NX, NU, NC, N>::setup_rows(const Qp& qp, Solution* sol) {
         add_box(NX + j, 1.0, s.u_upper[j], 0.0);
       }
     w.nrow = w.nb + s.nc;
+    w.nccols = w.ndcols = 0;
+    for (int j = 0; j < NX; ++j)
+      if (s.nc > 0 && s.C.topRows(s.nc).col(j).cwiseAbs().maxCoeff() > 0) w.ccols[w.nccols++] = j;
+    for (int j = 0; j < NU; ++j)
+      if (s.nc > 0 && k < N && s.D.topRows(s.nc).col(j).cwiseAbs().maxCoeff() > 0)
+        w.dcols[w.ndcols++] = j;
+    w.lifted = false;
+    if constexpr (NX > NU) {
+      if (k < N)
+        w.lifted = s.A.template rightCols<NU>().isZero(0.0) &&
+                   s.A.template bottomRows<NU>().isZero(0.0) &&
+                   s.B.template bottomRows<NU>().isIdentity(0.0);
+    }
     for (int c = 0; c < s.nc; ++c) {
       w.h[w.nb + c] = s.d[c];
       w.rho[w.nb + c] = s.d_weight[c];
@@ -256,7 +283,43 @@ void OcpQpSolver<NX, NU, NC, N>::setup_rows(const Qp& qp, Solution* sol) {
 }
 
 template <int NX, int NU, int NC, int N>
-void OcpQpSolver<NX, NU, NC, N>::factorize(const Qp& qp) {
+bool OcpQpSolver<NX, NU, NC, N>::cholesky(const MatUU& m, MatUU* l) {
+  // m = L L', unrolled for the tiny fixed size (Eigen's LLT would go through its
+  // blocked triangular solvers).
+  l->setZero();
+  for (int j = 0; j < NU; ++j) {
+    double d = m(j, j);
+    for (int k = 0; k < j; ++k) d -= (*l)(j, k) * (*l)(j, k);
+    if (!(d > 0) || !std::isfinite(d)) return false;
+    (*l)(j, j) = std::sqrt(d);
+    for (int i = j + 1; i < NU; ++i) {
+      double v = m(i, j);
+      for (int k = 0; k < j; ++k) v -= (*l)(i, k) * (*l)(j, k);
+      (*l)(i, j) = v / (*l)(j, j);
+    }
+  }
+  return true;
+}
+
+template <int NX, int NU, int NC, int N>
+template <int C>
+void OcpQpSolver<NX, NU, NC, N>::chol_solve(const MatUU& l, Eigen::Matrix<double, NU, C>* b) {
+  for (int c = 0; c < C; ++c) {
+    for (int i = 0; i < NU; ++i) {  // L y = b
+      double v = (*b)(i, c);
+      for (int k = 0; k < i; ++k) v -= l(i, k) * (*b)(k, c);
+      (*b)(i, c) = v / l(i, i);
+    }
+    for (int i = NU - 1; i >= 0; --i) {  // L' x = y
+      double v = (*b)(i, c);
+      for (int k = i + 1; k < NU; ++k) v -= l(k, i) * (*b)(k, c);
+      (*b)(i, c) = v / l(i, i);
+    }
+  }
+}
+
+template <int NX, int NU, int NC, int N>
+bool OcpQpSolver<NX, NU, NC, N>::factorize(const Qp& qp) {
   // Modified Hessians, then the backward Riccati recursion on them.
   for (int k = 0; k <= N; ++k) {
     StageWork& w = ws_->st[k];
@@ -271,12 +334,16 @@ void OcpQpSolver<NX, NU, NC, N>::factorize(const Qp& qp) {
     }
     for (int c = 0; c < s.nc; ++c) {
       const double we = w.weff[w.nb + c];
-      const auto cx = s.C.row(c);
-      w.Qt.noalias() += (we * cx.transpose()) * cx;
-      if (k < N) {
-        const auto dx = s.D.row(c);
-        w.St.noalias() += (we * dx.transpose()) * cx;
-        w.Rt.noalias() += (we * dx.transpose()) * dx;
+      for (int a = 0; a < w.nccols; ++a) {
+        const int ia = w.ccols[a];
+        const double wa = we * s.C(c, ia);
+        for (int b = 0; b < w.nccols; ++b) w.Qt(ia, w.ccols[b]) += wa * s.C(c, w.ccols[b]);
+      }
+      for (int a = 0; a < w.ndcols; ++a) {
+        const int ia = w.dcols[a];
+        const double wa = we * s.D(c, ia);
+        for (int b = 0; b < w.nccols; ++b) w.St(ia, w.ccols[b]) += wa * s.C(c, w.ccols[b]);
+        for (int b = 0; b < w.ndcols; ++b) w.Rt(ia, w.dcols[b]) += wa * s.D(c, w.dcols[b]);
       }
     }
   }
@@ -285,21 +352,50 @@ void OcpQpSolver<NX, NU, NC, N>::factorize(const Qp& qp) {
     StageWork& w = ws_->st[k];
     const StageWork& nx = ws_->st[k + 1];
     const auto& s = qp.stage[k];
-    const Eigen::Matrix<double, NX, NU> pb = nx.P * s.B;
-    const MatXX pa = nx.P * s.A;
-    const MatUU re = w.Rt + s.B.transpose() * pb;
-    w.Se = w.St + s.B.transpose() * pa;
-    w.chol.compute(re);
-    w.K = -w.chol.solve(w.Se);
+    if constexpr (NX > NU) {
+      if (w.lifted) {
+        // P = [P11 P12; P21 P22] over (dynamic states, previous input).
+        constexpr int ND = NX - NU;
+        const auto ad = s.A.template topLeftCorner<ND, ND>();
+        const auto bd = s.B.template topRows<ND>();
+        const auto p11 = nx.P.template topLeftCorner<ND, ND>();
+        const auto p21 = nx.P.template bottomLeftCorner<NU, ND>();
+        const Eigen::Matrix<double, ND, ND> pa = p11.lazyProduct(ad);
+        const Eigen::Matrix<double, NU, ND> n1 = bd.transpose().lazyProduct(p11) + p21;
+        const MatUU re = w.Rt + n1.lazyProduct(bd) +
+                         bd.transpose().lazyProduct(nx.P.template topRightCorner<ND, NU>()) +
+                         nx.P.template bottomRightCorner<NU, NU>();
+        w.Se = w.St;
+        w.Se.template leftCols<ND>() += n1.lazyProduct(ad);
+        if (!cholesky(re, &w.re_chol)) return false;
+        w.K = -w.Se;
+        chol_solve<NX>(w.re_chol, &w.K);
+        if (k > 0) {
+          w.P = w.Qt;
+          w.P.template topLeftCorner<ND, ND>() += ad.transpose().lazyProduct(pa);
+          w.P += w.Se.transpose().lazyProduct(w.K);
+          w.P = 0.5 * (w.P + w.P.transpose()).eval();
+        }
+        continue;
+      }
+    }
+    const Eigen::Matrix<double, NX, NU> pb = nx.P.lazyProduct(s.B);
+    const MatXX pa = nx.P.lazyProduct(s.A);
+    const MatUU re = w.Rt + s.B.transpose().lazyProduct(pb);
+    w.Se = w.St + s.B.transpose().lazyProduct(pa);
+    if (!cholesky(re, &w.re_chol)) return false;
+    w.K = -w.Se;
+    chol_solve<NX>(w.re_chol, &w.K);
     if (k > 0) {
-      w.P = w.Qt + s.A.transpose() * pa + w.Se.transpose() * w.K;
+      w.P = w.Qt + s.A.transpose().lazyProduct(pa) + w.Se.transpose().lazyProduct(w.K);
       w.P = 0.5 * (w.P + w.P.transpose()).eval();
     }
   }
+  return true;
 }
 
 template <int NX, int NU, int NC, int N>
-void OcpQpSolver<NX, NU, NC, N>::solve_newton(const Qp& qp, const Solution& sol) {
+void OcpQpSolver<NX, NU, NC, N>::solve_newton(const Qp& qp) {
   // LQ gradients: stationarity without the pi terms plus the condensed row terms.
   for (int k = 0; k <= N; ++k) {
     StageWork& w = ws_->st[k];
@@ -313,8 +409,9 @@ void OcpQpSolver<NX, NU, NC, N>::solve_newton(const Qp& qp, const Solution& sol)
     }
     for (int c = 0; c < s.nc; ++c) {
       const double re = w.reff[w.nb + c];
-      w.grad_x.noalias() += re * s.C.row(c).transpose();
-      if (k < N) w.grad_u.noalias() += re * s.D.row(c).transpose();
+      for (int a = 0; a < w.nccols; ++a) w.grad_x[w.ccols[a]] += re * s.C(c, w.ccols[a]);
+      if (k < N)
+        for (int a = 0; a < w.ndcols; ++a) w.grad_u[w.dcols[a]] += re * s.D(c, w.dcols[a]);
     }
   }
   // Backward vector pass.
@@ -323,11 +420,12 @@ void OcpQpSolver<NX, NU, NC, N>::solve_newton(const Qp& qp, const Solution& sol)
     StageWork& w = ws_->st[k];
     const StageWork& nx = ws_->st[k + 1];
     const auto& s = qp.stage[k];
-    // Dynamics residual of the current point: x_{k+1} - (A x + B u + b) = -defect.
-    const VecX defect = s.A * sol.x[k] + s.B * sol.u[k] + s.b - sol.x[k + 1];
-    const VecX ppb = nx.P * defect + nx.p;
-    w.kff = -w.chol.solve(w.grad_u + s.B.transpose() * ppb);
-    if (k > 0) w.p = w.grad_x + s.A.transpose() * ppb + w.Se.transpose() * w.kff;
+    const VecX ppb = nx.P.lazyProduct(w.defect) + nx.p;
+    const VecU gu = w.grad_u + s.B.transpose().lazyProduct(ppb);
+    w.kff = -gu;
+    chol_solve<1>(w.re_chol, &w.kff);
+    if (k > 0)
+      w.p = w.grad_x + s.A.transpose().lazyProduct(ppb) + w.Se.transpose().lazyProduct(w.kff);
   }
   // Forward pass.
   ws_->st[0].dx.setZero();
@@ -335,10 +433,9 @@ void OcpQpSolver<NX, NU, NC, N>::solve_newton(const Qp& qp, const Solution& sol)
     StageWork& w = ws_->st[k];
     StageWork& nx = ws_->st[k + 1];
     const auto& s = qp.stage[k];
-    w.du = w.K * w.dx + w.kff;
-    const VecX defect = s.A * sol.x[k] + s.B * sol.u[k] + s.b - sol.x[k + 1];
-    nx.dx = s.A * w.dx + s.B * w.du + defect;
-    nx.pi_new = nx.P * nx.dx + nx.p;
+    w.du = w.K.lazyProduct(w.dx) + w.kff;
+    nx.dx = s.A.lazyProduct(w.dx) + s.B.lazyProduct(w.du) + w.defect;
+    nx.pi_new = nx.P.lazyProduct(nx.dx) + nx.p;
   }
   ws_->st[N].du.setZero();
 }
@@ -449,11 +546,11 @@ QpSummary OcpQpSolver<NX, NU, NC, N>::solve(const Qp& qp, Solution* sol) {
       const auto& s = qp.stage[k];
       const VecX& x = sol->x[k];
       const VecU& u = sol->u[k];
-      w.rx = s.Q * x + s.q;
+      w.rx = s.Q.lazyProduct(x) + s.q;
       w.ru.setZero();
       if (k < N) {
-        w.rx.noalias() += s.S.transpose() * u;
-        w.ru = s.S * x + s.R * u + s.r;
+        w.rx += s.S.transpose().lazyProduct(u);
+        w.ru = s.S.lazyProduct(x) + s.R.lazyProduct(u) + s.r;
       }
       for (int i = 0; i < w.nrow; ++i) {
         const double v = row_value(qp, k, i, x, u);
@@ -473,20 +570,21 @@ QpSummary OcpQpSolver<NX, NU, NC, N>::solve(const Qp& qp, Solution* sol) {
           else w.ru[j - NX] += w.sign[i] * w.lam[i];
         } else {
           const int c = i - w.nb;
-          w.rx.noalias() += w.lam[i] * s.C.row(c).transpose();
-          if (k < N) w.ru.noalias() += w.lam[i] * s.D.row(c).transpose();
+          for (int a = 0; a < w.nccols; ++a) w.rx[w.ccols[a]] += w.lam[i] * s.C(c, w.ccols[a]);
+          if (k < N)
+            for (int a = 0; a < w.ndcols; ++a) w.ru[w.dcols[a]] += w.lam[i] * s.D(c, w.dcols[a]);
         }
       }
       if (k >= 1) {
         VecX full = w.rx - sol->pi[k];
-        if (k < N) full.noalias() += s.A.transpose() * sol->pi[k + 1];
+        if (k < N) full += s.A.transpose().lazyProduct(sol->pi[k + 1]);
         res_stat = std::max(res_stat, full.template lpNorm<Eigen::Infinity>());
       }
       if (k < N) {
-        VecU full = w.ru + s.B.transpose() * sol->pi[k + 1];
+        VecU full = w.ru + s.B.transpose().lazyProduct(sol->pi[k + 1]);
         res_stat = std::max(res_stat, full.template lpNorm<Eigen::Infinity>());
-        const VecX defect = s.A * x + s.B * u + s.b - sol->x[k + 1];
-        res_eq = std::max(res_eq, defect.template lpNorm<Eigen::Infinity>());
+        w.defect = s.A.lazyProduct(x) + s.B.lazyProduct(u) + s.b - sol->x[k + 1];
+        res_eq = std::max(res_eq, w.defect.template lpNorm<Eigen::Infinity>());
       }
     }
     mu /= mtot;
@@ -527,14 +625,11 @@ QpSummary OcpQpSolver<NX, NU, NC, N>::solve(const Qp& qp, Solution* sol) {
         }
       }
     }
-    factorize(qp);
-    bool ok = true;
-    for (int k = 0; k < N; ++k) ok = ok && ws_->st[k].chol.info() == Eigen::Success;
-    if (!ok) {
+    if (!factorize(qp)) {
       summary.termination = QpTermination::kNumericalFailure;
       break;
     }
-    solve_newton(qp, *sol);
+    solve_newton(qp);
     row_deltas(qp, true);
     const double a_aff = std::min(1.0, max_step());
     double mu_aff = 0;
@@ -564,7 +659,7 @@ QpSummary OcpQpSolver<NX, NU, NC, N>::solve(const Qp& qp, Solution* sol) {
         }
       }
     }
-    solve_newton(qp, *sol);
+    solve_newton(qp);
     row_deltas(qp, false);
     const double alpha = std::min(1.0, options_.step_fraction * max_step());
     // A non-finite step (lost definiteness at extreme barrier weights) leaves the last

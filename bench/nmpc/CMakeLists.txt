@@ -1,0 +1,2 @@
+add_executable(gust_bench_nmpc bench_nmpc.cpp)
+target_link_libraries(gust_bench_nmpc PRIVATE gust_nmpc_lib gust_warnings)

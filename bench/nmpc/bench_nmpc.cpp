@@ -1,0 +1,178 @@
+// gust_bench_nmpc: the NMPC in closed loop on its own model (RK4, 10 sub-steps per
+// stage) with an unmodelled force, N = 20, 16 halfspaces per stage, seeded random
+// references (curved paths at 0.5-1.8 m/s, yaw along the velocity) and corridors
+// (random polytopes of 16 halfspaces around each reference sample, 0.5-2 m away).
+// Every cycle runs the RTI step (safe ellipsoids + one QP) and, on a second solver
+// instance, a fully converged SQP on the same problem.
+//
+//   gust_bench_nmpc [--scenarios S] [--cycles C] [--seed X] [--dump DIR] [--dump-max M]
+//
+// --dump DIR writes the first M (default 50) RTI QPs to DIR/qp_<scenario>_<cycle>.txt
+// in the format of gust/nmpc/ocp_qp_io.hpp, each with its solution.
+// Last stdout line: one JSON object (times in ms).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "gust/nmpc/nmpc_solver.hpp"
+#include "gust/nmpc/ocp_qp_io.hpp"
+
+using namespace gust::nmpc;
+
+namespace {
+
+struct Path {
+  Eigen::Vector3d origin, dir, side;
+  double speed, amplitude, omega;
+  Eigen::Vector3d position(double t) const {
+    return origin + dir * speed * t + side * amplitude * std::sin(omega * t) +
+           Eigen::Vector3d(0, 0, 0.3 * std::sin(0.5 * omega * t));
+  }
+  Eigen::Vector3d velocity(double t) const {
+    return dir * speed + side * amplitude * omega * std::cos(omega * t) +
+           Eigen::Vector3d(0, 0, 0.15 * omega * std::cos(0.5 * omega * t));
+  }
+};
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int scenarios = 10, cycles = 100, dump_max = 50;
+  unsigned seed = 1;
+  std::string dump_dir;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "missing value for %s\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--scenarios") scenarios = std::stoi(next());
+    else if (a == "--cycles") cycles = std::stoi(next());
+    else if (a == "--seed") seed = static_cast<unsigned>(std::stoul(next()));
+    else if (a == "--dump") dump_dir = next();
+    else if (a == "--dump-max") dump_max = std::stoi(next());
+    else {
+      std::fprintf(stderr, "usage: gust_bench_nmpc [--scenarios S] [--cycles C] [--seed X] "
+                           "[--dump DIR] [--dump-max M]\n");
+      return 2;
+    }
+  }
+  if (!dump_dir.empty()) std::filesystem::create_directories(dump_dir);
+
+  const NmpcConfig config;
+  const ModelParams& model = config.model;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<double> rti_ms, cycle_ms, frs_ms, qp_ms, conv_ms, qp_it, viol;
+  int dumped = 0, rti_unusable = 0, converged = 0, conv_calls = 0;
+  double worst_violation = 0;
+
+  for (int sc = 0; sc < scenarios; ++sc) {
+    Path path;
+    const double heading = 2 * M_PI * u01(rng);
+    path.origin = Eigen::Vector3d(0, 0, 1.5);
+    path.dir = Eigen::Vector3d(std::cos(heading), std::sin(heading), 0);
+    path.side = Eigen::Vector3d(-std::sin(heading), std::cos(heading), 0);
+    path.speed = 0.5 + 1.3 * u01(rng);
+    path.amplitude = 0.5 + 1.0 * u01(rng);
+    path.omega = 0.3 + 0.5 * u01(rng);
+    const Eigen::Vector3d nominal(2 * u01(rng) - 1, 2 * u01(rng) - 1, 0.5 * (2 * u01(rng) - 1));
+    const Eigen::Vector3d unmodelled = 0.4 * Eigen::Vector3d(2 * u01(rng) - 1, 2 * u01(rng) - 1,
+                                                              2 * u01(rng) - 1);
+    // Corridor polytopes: a fresh random polytope every 10 reference samples.
+    std::vector<StagePolytope> polys;
+    auto polytope_at = [&](int sample) -> const StagePolytope& {
+      const int id = sample / 10;
+      while (static_cast<int>(polys.size()) <= id) {
+        StagePolytope poly;
+        poly.count = 16;
+        const Eigen::Vector3d c = path.position((polys.size() * 10 + 5) * model.ts);
+        for (int h = 0; h < 16; ++h) {
+          Eigen::Vector3d n(gauss(rng), gauss(rng), gauss(rng));
+          n.normalize();
+          poly.halfspaces[h].normal = n;
+          poly.halfspaces[h].offset = n.dot(c) + 0.9 + 1.5 * u01(rng);
+        }
+        polys.push_back(poly);
+      }
+      return polys[id];
+    };
+    NmpcSolver rti(config);
+    NmpcSolver full(config);
+    State x = State::Zero();
+    x.segment<3>(kPos) = path.position(0);
+    x[kYaw] = heading;
+    Input applied = Input::Zero();
+    for (int cyc = 0; cyc < cycles; ++cyc) {
+      NmpcProblem p;
+      p.x0 = x;
+      p.last_input = applied;
+      p.nominal_force = nominal;
+      for (int k = 0; k <= kN; ++k) {
+        const double t = (cyc + k) * model.ts;
+        p.reference[k].position = path.position(t);
+        p.reference[k].velocity = path.velocity(t);
+        const Eigen::Vector3d v = path.velocity(t);
+        p.reference[k].yaw = std::atan2(v.y(), v.x());
+        p.corridor[k] = polytope_at(cyc + k);
+      }
+      NmpcPrediction pred;
+      const NmpcSummary s = rti.solve_rti(p, &pred);
+      rti_ms.push_back(s.rti_ms);
+      cycle_ms.push_back(s.frs_ms + s.rti_ms);
+      frs_ms.push_back(s.frs_ms);
+      qp_ms.push_back(s.qp_ms);
+      qp_it.push_back(s.qp_iterations);
+      viol.push_back(s.max_violation);
+      worst_violation = std::max(worst_violation, s.max_violation);
+      if (!s.usable) ++rti_unusable;
+      if (!dump_dir.empty() && dumped < dump_max) {
+        std::ofstream f(dump_dir + "/qp_" + std::to_string(sc) + "_" + std::to_string(cyc) +
+                        ".txt");
+        write_ocp_qp(f, rti.last_qp(), &rti.last_qp_solution());
+        ++dumped;
+      }
+      NmpcPrediction pc;
+      const NmpcSummary sc_full = full.solve_converged(p, &pc);
+      conv_ms.push_back(sc_full.total_ms);
+      ++conv_calls;
+      if (sc_full.termination == NmpcTermination::kConverged) ++converged;
+      // Apply u_0 for one stage on the model with the true force.
+      applied = pred.u[0];
+      ModelParams fine = model;
+      fine.ts = model.ts / 10;
+      for (int i = 0; i < 10; ++i) x = rk4_step(fine, x, applied, nominal + unmodelled);
+    }
+  }
+  std::printf(
+      "{\"rti_ms_median\": %.4f, \"rti_ms_p99\": %.4f, \"cycle_ms_median\": %.4f, "
+      "\"cycle_ms_p99\": %.4f, \"frs_ms_median\": %.4f, \"qp_ms_median\": %.4f, "
+      "\"qp_iterations_median\": %.1f, \"sqp_converged_ms_median\": %.4f, "
+      "\"sqp_converged_fraction\": %.3f, \"max_violation_m\": %.4f, \"rti_unusable\": %d, "
+      "\"samples\": %zu, \"halfspaces_per_stage\": 16, \"horizon\": %d}\n",
+      percentile(rti_ms, 0.5), percentile(rti_ms, 0.99), percentile(cycle_ms, 0.5),
+      percentile(cycle_ms, 0.99), percentile(frs_ms, 0.5), percentile(qp_ms, 0.5),
+      percentile(qp_it, 0.5), percentile(conv_ms, 0.5),
+      conv_calls ? static_cast<double>(converged) / conv_calls : 0.0, worst_violation,
+      rti_unusable, rti_ms.size(), kN);
+  return 0;
+}

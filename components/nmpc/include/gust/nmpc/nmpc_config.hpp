@@ -1,0 +1,73 @@
+// Configuration of the NMPC: a plain struct with documented defaults (REFERENCE.md),
+// loaded strictly from YAML (config/nmpc.yaml) by NmpcConfig::load.
+//
+// Cost (weights multiply squared errors; no factor 1/2):
+//   sum_{k=1}^{N-1} position |p_k - p_ref|^2 + yaw (yaw_k - yaw_ref)^2
+//                   + velocity |v_k - v_ref|^2
+// + sum_{k=0}^{N-1} sum_j input_j (u_k - u_hover)_j^2 + rate_j (u_k - u_{k-1})_j^2
+// + terminal_position |p_N - p_ref|^2 + terminal_yaw (yaw_N - yaw_ref)^2
+// + [path end inside the horizon] terminal_velocity |v_N - v_ref|^2
+// + corridor_penalty * sum corridor slack + state_penalty * sum state-bound slack.
+// u_hover = [0, 0, 0, |g e3 - b_ext|], u_{-1} the last applied input. When the path end
+// is inside the horizon the `near_goal` weights replace position, input, rate and
+// terminal_position (the released planner's switch).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "gust/nmpc/frs.hpp"
+#include "gust/nmpc/model.hpp"
+#include "gust/nmpc/ocp_qp.hpp"
+
+namespace gust {
+class ConfigNode;
+}
+
+namespace gust::nmpc {
+
+struct ConfigIssue {
+  std::string key;      // YAML key path, e.g. "weights.rate"
+  std::string message;  // "-1 must be >= 0"
+};
+
+struct CostWeights {
+  double position = 7.0;           // 1/m^2
+  double yaw = 1.0;                // 1/rad^2
+  double velocity = 0.0;           // s^2/m^2 (stage velocity tracking; off by default)
+  Input input = Input::Constant(1.0);   // on [roll_rate, pitch_rate, yaw_rate, T - T_hover]
+  Input rate = Input::Constant(80.0);   // on u_k - u_{k-1}
+  double terminal_position = 12.0;
+  double terminal_yaw = 1.0;
+  double terminal_velocity = 20.0;  // only when the path end is inside the horizon
+};
+
+struct NmpcConfig {
+  ModelParams model;  // model.drag (`model.drag`), model.ts (`model.ts`)
+  CostWeights weights;    // `weights`
+  CostWeights near_goal;  // `near_goal`: 12 / 1.5 / 80 / 15 (+ terminal velocity 20)
+  // Bounds (REFERENCE.md): `bounds.*`
+  double max_euler_rate = 1.5707963267948966;  // rad/s, |roll/pitch/yaw rate| (90 deg/s)
+  double min_thrust_g = 0.5;                   // thrust in [min, max] x g (mass-normalised)
+  double max_thrust_g = 2.0;
+  double max_velocity = 2.0;                   // m/s, per axis, soft
+  double max_tilt = 1.2566370614359172;        // rad, |roll|, |pitch| (0.4 pi), soft
+  // Exact L1 penalties of the soft constraints (`penalty.corridor`, `penalty.state`).
+  double corridor_penalty = 2000.0;
+  double state_penalty = 2000.0;
+  FrsOptions frs;  // `frs.*`
+  // Solver (`solver.*`).
+  QpOptions qp;                     // qp.max_iterations, tolerances
+  int sqp_max_iterations = 50;      // converged mode
+  double sqp_tolerance = 1e-8;      // converged mode: KKT residual (inf-norm)
+  // A solve whose worst corridor violation exceeds this (m) is flagged not usable.
+  double usable_violation = 0.2;
+
+  NmpcConfig();
+  std::optional<ConfigIssue> validate() const;
+  // Reads `node` (all keys optional, defaults above); throws gust::ConfigError naming
+  // the key, value and rule.
+  static NmpcConfig load(const ConfigNode& node);
+};
+
+}  // namespace gust::nmpc

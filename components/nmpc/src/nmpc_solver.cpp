@@ -1,0 +1,406 @@
+#include "gust/nmpc/nmpc_solver.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "gust/core/math.hpp"
+
+namespace gust::nmpc {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+using VecC = Eigen::Matrix<double, kMaxHalfspaces, 1>;
+}  // namespace
+
+const char* to_string(NmpcTermination t) {
+  switch (t) {
+    case NmpcTermination::kRtiStep: return "rti_step";
+    case NmpcTermination::kConverged: return "converged";
+    case NmpcTermination::kMaxIterations: return "max_iterations";
+    case NmpcTermination::kQpFailed: return "qp_failed";
+    case NmpcTermination::kInvalidInput: return "invalid_input";
+  }
+  return "?";
+}
+
+struct NmpcSolver::Work {
+  bool initialized = false;
+  std::array<State, kN + 1> x;
+  std::array<Input, kN + 1> u;  // u[kN] = u[kN-1] (attitude of the last stage's FRS)
+  std::array<MatA, kN> a;
+  std::array<MatB, kN> b;
+  std::array<State, kN> f;  // RK4 image of (x_k, u_k)
+  SafeEllipsoids ell;
+  std::array<VecC, kN + 1> tight_b;
+  std::array<double, kN + 1> yaw_ref;
+  Input u_hover;
+  Input u_before;  // u_{-1}
+  NmpcQp qp;
+  NmpcQpSolution sol;
+  NmpcQpSolution dual;  // multipliers of the last QP with a zero primal step (KKT check)
+};
+
+NmpcSolver::NmpcSolver(const NmpcConfig& config)
+    : config_(config), frs_(config.frs, config.model), qp_solver_(config.qp), w_(new Work) {
+  if (const auto bad = config.validate())
+    throw std::invalid_argument("NmpcConfig: key '" + bad->key + "': " + bad->message);
+}
+
+NmpcSolver::~NmpcSolver() = default;
+
+void NmpcSolver::reset() { w_->initialized = false; }
+const NmpcQp& NmpcSolver::last_qp() const { return w_->qp; }
+const NmpcQpSolution& NmpcSolver::last_qp_solution() const { return w_->sol; }
+const std::array<VecC, kN + 1>& NmpcSolver::tightened_offsets() const { return w_->tight_b; }
+const std::array<double, kN + 1>& NmpcSolver::yaw_reference() const { return w_->yaw_ref; }
+const SafeEllipsoids& NmpcSolver::ellipsoids() const { return w_->ell; }
+
+const CostWeights& NmpcSolver::weights(const NmpcProblem& p) const {
+  return p.path_end_in_horizon ? config_.near_goal : config_.weights;
+}
+
+bool NmpcSolver::valid(const NmpcProblem& p) const {
+  if (!p.x0.allFinite() || !p.last_input.allFinite() || !p.nominal_force.allFinite()) return false;
+  for (int k = 0; k <= kN; ++k) {
+    const ReferenceStage& r = p.reference[k];
+    if (!r.position.allFinite() || !r.velocity.allFinite() || !std::isfinite(r.yaw)) return false;
+    const StagePolytope& c = p.corridor[k];
+    if (c.count < 0 || c.count > kMaxHalfspaces) return false;
+    for (int i = 0; i < c.count; ++i)
+      if (!c.halfspaces[i].normal.allFinite() || !std::isfinite(c.halfspaces[i].offset))
+        return false;
+  }
+  return true;
+}
+
+void NmpcSolver::warm_start(const NmpcProblem& p) {
+  Work& w = *w_;
+  w.u_hover << 0, 0, 0, hover_thrust(config_.model, p.nominal_force);
+  w.u_before = p.last_input;
+  if (w.u_before[kThrust] == 0.0) w.u_before[kThrust] = w.u_hover[kThrust];
+  if (w.initialized) {
+    // Shift by one stage; the new last stage repeats the last input.
+    for (int k = 0; k < kN; ++k) {
+      w.x[k] = w.x[k + 1];
+      w.u[k] = w.u[k + 1];
+    }
+    w.u[kN - 1] = w.u[kN - 2];
+    w.x[kN] = rk4_step(config_.model, w.x[kN - 1], w.u[kN - 1], p.nominal_force);
+  } else {
+    // Hover at the measured state, level, rolled out.
+    w.x[0] = p.x0;
+    for (int k = 0; k < kN; ++k) {
+      w.u[k] = w.u_hover;
+      w.x[k + 1] = w.x[0];
+      w.x[k + 1].segment<3>(kVel).setZero();
+      w.x[k + 1][kRoll] = 0;
+      w.x[k + 1][kPitch] = 0;
+    }
+    w.initialized = true;
+  }
+  w.u[kN] = w.u[kN - 1];
+  w.x[0] = p.x0;
+  // Yaw references unwrapped along the horizon, starting next to the measured yaw.
+  w.yaw_ref[0] = p.x0[kYaw] + wrap_angle(p.reference[0].yaw - p.x0[kYaw]);
+  for (int k = 1; k <= kN; ++k)
+    w.yaw_ref[k] = w.yaw_ref[k - 1] + wrap_angle(p.reference[k].yaw - p.reference[k - 1].yaw);
+}
+
+void NmpcSolver::linearize(const NmpcProblem& p) {
+  Work& w = *w_;
+  for (int k = 0; k < kN; ++k)
+    w.f[k] = rk4_step(config_.model, w.x[k], w.u[k], p.nominal_force, &w.a[k], &w.b[k]);
+}
+
+void NmpcSolver::tighten(const NmpcProblem& p) {
+  Work& w = *w_;
+  for (int k = 0; k <= kN; ++k) {
+    const StagePolytope& c = p.corridor[k];
+    w.tight_b[k].setZero();
+    for (int i = 0; i < c.count; ++i) {
+      const Eigen::Vector3d& a = c.halfspaces[i].normal;
+      const double margin = std::sqrt(std::max(0.0, a.dot(w.ell.safe[k] * a)));
+      w.tight_b[k][i] = c.halfspaces[i].offset - margin;
+    }
+  }
+}
+
+void NmpcSolver::build_qp(const NmpcProblem& p) {
+  Work& w = *w_;
+  const CostWeights& wt = weights(p);
+  const Input wu = 2.0 * wt.input;
+  const Input wr = 2.0 * wt.rate;
+  const double g = config_.model.gravity;
+  Input u_lo, u_hi;
+  u_lo << -config_.max_euler_rate, -config_.max_euler_rate, -config_.max_euler_rate,
+      config_.min_thrust_g * g;
+  u_hi << config_.max_euler_rate, config_.max_euler_rate, config_.max_euler_rate,
+      config_.max_thrust_g * g;
+  w.qp.x0.setZero();
+  for (int k = 0; k <= kN; ++k) {
+    NmpcQp::Stage& s = w.qp.stage[k];
+    const State& x = w.x[k];
+    s.Q.setZero();
+    s.S.setZero();
+    s.R.setZero();
+    s.q.setZero();
+    s.r.setZero();
+    if (k >= 1) {
+      const bool terminal = k == kN;
+      const double wp = 2.0 * (terminal ? wt.terminal_position : wt.position);
+      const double wy = 2.0 * (terminal ? wt.terminal_yaw : wt.yaw);
+      const double wv =
+          2.0 * (terminal ? (p.path_end_in_horizon ? wt.terminal_velocity : 0.0) : wt.velocity);
+      const ReferenceStage& ref = p.reference[k];
+      for (int i = 0; i < 3; ++i) {
+        s.Q(kPos + i, kPos + i) = wp;
+        s.q[kPos + i] = wp * (x[kPos + i] - ref.position[i]);
+        s.Q(kVel + i, kVel + i) = wv;
+        s.q[kVel + i] = wv * (x[kVel + i] - ref.velocity[i]);
+      }
+      s.Q(kYaw, kYaw) = wy;
+      s.q[kYaw] = wy * (x[kYaw] - w.yaw_ref[k]);
+    }
+    // Bounds on the state deltas (soft), stages 1..N.
+    s.x_lower.setConstant(-kInf);
+    s.x_upper.setConstant(kInf);
+    s.x_weight.setConstant(config_.state_penalty);
+    if (k >= 1) {
+      for (int i = 0; i < 3; ++i) {
+        s.x_lower[kVel + i] = -config_.max_velocity - x[kVel + i];
+        s.x_upper[kVel + i] = config_.max_velocity - x[kVel + i];
+      }
+      for (int i : {kRoll, kPitch}) {
+        s.x_lower[i] = -config_.max_tilt - x[i];
+        s.x_upper[i] = config_.max_tilt - x[i];
+      }
+    }
+    if (k < kN) {
+      const Input& u = w.u[k];
+      const Input& before = k == 0 ? w.u_before : w.u[k - 1];
+      const Input du = u - before;
+      for (int j = 0; j < kNu; ++j) {
+        s.R(j, j) = wu[j] + wr[j];
+        s.r[j] = wu[j] * (u[j] - w.u_hover[j]) + wr[j] * du[j];
+        // Rate cost on (u_k - u_prev): couples u with the QP state's u_prev block.
+        s.Q(kNx + j, kNx + j) += wr[j];
+        s.q[kNx + j] += -wr[j] * du[j];
+        s.S(j, kNx + j) = -wr[j];
+      }
+      s.A.setZero();
+      s.A.topLeftCorner<kNx, kNx>() = w.a[k];
+      s.B.topRows<kNx>() = w.b[k];
+      s.B.bottomRows<kNu>().setIdentity();
+      s.b.head<kNx>() = w.f[k] - w.x[k + 1];
+      s.b.tail<kNu>().setZero();  // u_prev of stage k+1 is u_k by construction
+      s.u_lower = u_lo - u;
+      s.u_upper = u_hi - u;
+    }
+    // Corridor rows on the position, tightened by the safe ellipsoid, stages 1..N.
+    const StagePolytope& c = p.corridor[k];
+    s.nc = k >= 1 ? c.count : 0;
+    for (int i = 0; i < s.nc; ++i) {
+      const Eigen::Vector3d& a = c.halfspaces[i].normal;
+      s.C.row(i).setZero();
+      s.C.row(i).head<3>() = a.transpose();
+      s.D.row(i).setZero();
+      s.d[i] = w.tight_b[k][i] - a.dot(x.segment<3>(kPos));
+      s.d_weight[i] = config_.corridor_penalty;
+    }
+  }
+}
+
+void NmpcSolver::apply_step(double alpha) {
+  Work& w = *w_;
+  for (int k = 1; k <= kN; ++k) w.x[k] += alpha * w.sol.x[k].head<kNx>();
+  for (int k = 0; k < kN; ++k) w.u[k] += alpha * w.sol.u[k];
+  w.u[kN] = w.u[kN - 1];
+}
+
+double NmpcSolver::objective(const NmpcProblem& p, const std::array<State, kN + 1>& x,
+                             const std::array<Input, kN>& u) const {
+  const Work& w = *w_;
+  const CostWeights& wt = weights(p);
+  const Input hover(0, 0, 0, hover_thrust(config_.model, p.nominal_force));
+  Input before = p.last_input;
+  if (before[kThrust] == 0.0) before[kThrust] = hover[kThrust];
+  double j = 0;
+  for (int k = 0; k < kN; ++k) {
+    const Input prev = k == 0 ? before : u[k - 1];
+    j += (wt.input.array() * (u[k] - hover).array().square()).sum();
+    j += (wt.rate.array() * (u[k] - prev).array().square()).sum();
+  }
+  for (int k = 1; k <= kN; ++k) {
+    const bool terminal = k == kN;
+    const ReferenceStage& ref = p.reference[k];
+    j += (terminal ? wt.terminal_position : wt.position) *
+         (x[k].segment<3>(kPos) - ref.position).squaredNorm();
+    j += (terminal ? wt.terminal_yaw : wt.yaw) * std::pow(x[k][kYaw] - w.yaw_ref[k], 2);
+    const double wv = terminal ? (p.path_end_in_horizon ? wt.terminal_velocity : 0.0) : wt.velocity;
+    j += wv * (x[k].segment<3>(kVel) - ref.velocity).squaredNorm();
+    for (int i = 0; i < 3; ++i)
+      j += config_.state_penalty * std::max(0.0, std::abs(x[k][kVel + i]) - config_.max_velocity);
+    for (int i : {kRoll, kPitch})
+      j += config_.state_penalty * std::max(0.0, std::abs(x[k][i]) - config_.max_tilt);
+    const StagePolytope& c = p.corridor[k];
+    for (int i = 0; i < c.count; ++i)
+      j += config_.corridor_penalty *
+           std::max(0.0, c.halfspaces[i].normal.dot(x[k].segment<3>(kPos)) - w.tight_b[k][i]);
+  }
+  return j;
+}
+
+void NmpcSolver::finish(const NmpcProblem& p, NmpcSummary* s, NmpcPrediction* out) {
+  Work& w = *w_;
+  s->max_violation = 0;
+  s->max_state_violation = 0;
+  s->defect = 0;
+  for (int k = 0; k < kN; ++k)
+    s->defect = std::max(s->defect, (w.f[k] - w.x[k + 1]).lpNorm<Eigen::Infinity>());
+  for (int k = 0; k <= kN; ++k) {
+    double v = 0;
+    if (k >= 1) {
+      const StagePolytope& c = p.corridor[k];
+      for (int i = 0; i < c.count; ++i)
+        v = std::max(v, c.halfspaces[i].normal.dot(w.x[k].segment<3>(kPos)) - w.tight_b[k][i]);
+      for (int i = 0; i < 3; ++i)
+        s->max_state_violation = std::max(
+            s->max_state_violation, std::abs(w.x[k][kVel + i]) - config_.max_velocity);
+      for (int i : {kRoll, kPitch})
+        s->max_state_violation =
+            std::max(s->max_state_violation, std::abs(w.x[k][i]) - config_.max_tilt);
+    }
+    s->max_violation = std::max(s->max_violation, v);
+    if (out) {
+      out->x[k] = w.x[k];
+      if (k < kN) out->u[k] = w.u[k];
+      out->safe_ellipsoid[k] = w.ell.safe[k];
+      out->violation[k] = v;
+    }
+  }
+  s->max_state_violation = std::max(0.0, s->max_state_violation);
+  std::array<Input, kN> u;
+  for (int k = 0; k < kN; ++k) u[k] = w.u[k];
+  s->objective = objective(p, w.x, u);
+}
+
+namespace {
+// The previous QP's multipliers with a zero primal step: judged on the QP built at the
+// new point, its KKT residual is the NLP's.
+void as_dual_point(const NmpcQpSolution& sol, NmpcQpSolution* dual) {
+  *dual = sol;
+  for (int k = 0; k <= kN; ++k) {
+    dual->x[k].setZero();
+    dual->u[k].setZero();
+  }
+}
+}  // namespace
+
+NmpcSummary NmpcSolver::solve_rti(const NmpcProblem& p, NmpcPrediction* prediction) {
+  const auto t0 = Clock::now();
+  NmpcSummary s;
+  s.sqp_max_iterations = 1;
+  if (!valid(p)) {
+    s.termination = NmpcTermination::kInvalidInput;
+    s.message = "non-finite state, input, force, reference or halfspace, or bad halfspace count";
+    return s;
+  }
+  warm_start(p);
+  const auto t_lin = Clock::now();
+  linearize(p);
+  const double lin_ms = ms_since(t_lin);
+  const auto t_frs = Clock::now();
+  frs_.compute(w_->x, w_->u, w_->a, w_->b, &w_->ell);
+  tighten(p);
+  s.frs_ms = ms_since(t_frs);
+  const auto t_rti = Clock::now();
+  build_qp(p);
+  qp_solver_.set_options(config_.qp);
+  const auto t_qp = Clock::now();
+  const QpSummary qs = qp_solver_.solve(w_->qp, &w_->sol);
+  s.qp_ms = ms_since(t_qp);
+  s.qp_iterations = s.qp_iterations_last = qs.iterations;
+  s.qp_termination = qs.termination;
+  if (!qs.usable()) {
+    s.termination = NmpcTermination::kQpFailed;
+    s.message = "QP not solved: prediction is the shifted previous solution";
+  } else {
+    apply_step(1.0);
+    s.sqp_iterations = 1;
+    s.termination = NmpcTermination::kRtiStep;
+    s.message = "one real-time iteration";
+  }
+  s.rti_ms = ms_since(t_rti) + lin_ms;
+  // KKT residual at the new point (its linearisation also fills the gaps for finish()).
+  linearize(p);
+  build_qp(p);
+  as_dual_point(w_->sol, &w_->dual);
+  s.kkt_residual = NmpcQpSolver::kkt_residual(w_->qp, w_->dual).max();
+  finish(p, &s, prediction);
+  s.usable = qs.usable() && s.max_violation <= config_.usable_violation;
+  s.total_ms = ms_since(t0);
+  return s;
+}
+
+NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* prediction) {
+  const auto t0 = Clock::now();
+  NmpcSummary s;
+  s.sqp_max_iterations = config_.sqp_max_iterations;
+  if (!valid(p)) {
+    s.termination = NmpcTermination::kInvalidInput;
+    s.message = "non-finite state, input, force, reference or halfspace, or bad halfspace count";
+    return s;
+  }
+  warm_start(p);
+  linearize(p);
+  const auto t_frs = Clock::now();
+  frs_.compute(w_->x, w_->u, w_->a, w_->b, &w_->ell);
+  tighten(p);
+  s.frs_ms = ms_since(t_frs);
+  QpOptions qo = config_.qp;
+  const double qtol = std::max(1e-10, 0.1 * config_.sqp_tolerance);
+  qo.tol_stationarity = qo.tol_equality = qo.tol_complementarity = qtol;
+  qo.max_iterations = std::max(qo.max_iterations, 60);
+  qp_solver_.set_options(qo);
+  build_qp(p);
+  s.termination = NmpcTermination::kMaxIterations;
+  s.message = "SQP iteration limit";
+  bool qp_ok = true;
+  for (int it = 0; it < config_.sqp_max_iterations; ++it) {
+    const auto t_qp = Clock::now();
+    const QpSummary qs = qp_solver_.solve(w_->qp, &w_->sol);
+    s.qp_ms += ms_since(t_qp);
+    s.qp_iterations += qs.iterations;
+    s.qp_iterations_last = qs.iterations;
+    s.qp_termination = qs.termination;
+    if (!qs.usable()) {
+      qp_ok = false;
+      s.termination = NmpcTermination::kQpFailed;
+      s.message = "QP not solved";
+      break;
+    }
+    apply_step(1.0);
+    s.sqp_iterations = it + 1;
+    linearize(p);
+    build_qp(p);
+    as_dual_point(w_->sol, &w_->dual);
+    s.kkt_residual = NmpcQpSolver::kkt_residual(w_->qp, w_->dual).max();
+    if (s.kkt_residual <= config_.sqp_tolerance) {
+      s.termination = NmpcTermination::kConverged;
+      s.message = "KKT residual below sqp_tolerance";
+      break;
+    }
+  }
+  qp_solver_.set_options(config_.qp);
+  finish(p, &s, prediction);
+  s.usable = qp_ok && s.max_violation <= config_.usable_violation;
+  s.total_ms = ms_since(t0);
+  s.rti_ms = s.total_ms - s.frs_ms;
+  return s;
+}
+
+}  // namespace gust::nmpc

@@ -1,0 +1,44 @@
+# gust_nmpc: force-resilient NMPC (SQP-RTI, N = 20 fixed). Every key is optional; the
+# values below are the defaults (REFERENCE.md). Costs multiply squared errors.
+model:
+  drag: 0.33              # 1/s, k_d: drag acceleration -R diag(kd, kd, 0) R^T v
+  ts: 0.05                # s, stage length
+weights:
+  position: 7.0
+  yaw: 1.0
+  velocity: 0.0
+  input: 1.0              # or [roll_rate, pitch_rate, yaw_rate, thrust - hover]
+  rate: 80.0              # on u_k - u_{k-1}
+  terminal_position: 12.0
+  terminal_yaw: 1.0
+  terminal_velocity: 20.0 # only when the path end is inside the horizon
+near_goal:                # replaces `weights` when the path end is inside the horizon
+  position: 12.0
+  input: 1.5
+  rate: 80.0
+  terminal_position: 15.0
+  terminal_velocity: 20.0
+bounds:
+  max_euler_rate: 1.5707963267948966   # rad/s (90 deg/s), hard
+  min_thrust_g: 0.5                    # mass-normalised thrust in [0.5, 2.0] g, hard
+  max_thrust_g: 2.0
+  max_velocity: 2.0                    # m/s per axis, soft
+  max_tilt: 1.2566370614359172         # rad (0.4 pi), |roll|, |pitch|, soft
+penalty:
+  corridor: 2000.0        # exact L1 weight of the corridor slacks
+  state: 2000.0           # exact L1 weight of the velocity/tilt slacks
+frs:
+  disturbance_bound: 0.5  # m/s^2, |w_ext|_inf
+  initial_radius: 0.06    # m
+  body_radius: 0.22       # m
+  body_half_height: 0.13  # m
+  propagation: exact      # exact | accumulator (released scheme; not an outer bound)
+  lqr_state_weight: [20, 20, 20, 4, 4, 4, 1, 1, 1]
+  lqr_input_weight: [1, 1, 1, 0.2]
+  terminal_iterations: 10
+solver:
+  qp_max_iterations: 40
+  qp_tolerance: 1.0e-6
+  sqp_max_iterations: 50
+  sqp_tolerance: 1.0e-8
+  usable_violation: 0.2   # m
