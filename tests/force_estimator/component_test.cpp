@@ -3,6 +3,7 @@
 // messages, determinism, configuration.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -191,6 +192,11 @@ TEST(ForceEstimatorComponent, PayloadForceConvergesToTheGroundTruth) {
   EXPECT_GT(last.sigma().z(), 0.0);
   EXPECT_LT(last.sigma().z(), 0.5);
   EXPECT_EQ(r.dropped_total, 0u);
+  // Update time per keyframe, for the record (never asserted).
+  std::vector<double> ms;
+  for (const auto& f : r.forces) ms.push_back(f.solve_ms());
+  std::sort(ms.begin(), ms.end());
+  std::printf("keyframe update: median %.2f ms, max %.2f ms\n", ms[ms.size() / 2], ms.back());
 }
 
 TEST(ForceEstimatorComponent, TracksTheWindOnAMovingVehicleWithImuRateOdometry) {
