@@ -93,8 +93,12 @@ void CorridorComponent::on_map(const msg::OccupancyMap& map) {
     build_and_publish(BuildTrigger::kRetryAfterFailure, /*publish_failure=*/false);
     return;
   }
-  collect_obstacles();
-  const int blocked = first_blocked_polytope(corridor_, obstacles_, config_.corridor.polytope.inflation_radius);
+  int blocked = 0;  // on an allocation failure: rebuild (build_and_publish catches it)
+  try {
+    collect_obstacles();
+    blocked = first_blocked_polytope(corridor_, obstacles_, config_.corridor.polytope.inflation_radius);
+  } catch (const std::exception&) {
+  }
   if (blocked < 0) {
     ++counters_.maps_kept_corridor;
     return;
@@ -143,7 +147,9 @@ void CorridorComponent::build_and_publish(BuildTrigger trigger, bool publish_fai
     auto& hs = polys[k].halfspaces();
     hs.resize(static_cast<size_t>(p.size()));
     for (int i = 0; i < p.size(); ++i) {
-      hs[static_cast<size_t>(i)].normal(msgs::to_msg(Eigen::Vector3d(p.normals.row(i).transpose())));
+      // + 0.0 turns -0 into 0 (echoed YAML reads "x: 0", not "x: -0").
+      const Eigen::Vector3d a = p.normals.row(i).transpose().array() + 0.0;
+      hs[static_cast<size_t>(i)].normal(msgs::to_msg(a));
       hs[static_cast<size_t>(i)].offset(p.offsets(i));
     }
     polys[k].seed_start(msgs::to_msg(p.seed_start));

@@ -30,9 +30,10 @@
 // that in mind. Without any map yet a path gets a corridor from the local boxes alone
 // (what an empty map would give), rebuilt when a map with obstacles in it arrives.
 // Parameters: CorridorComponentConfig = CorridorOptions (config/corridor.yaml).
-// Time budget: a build costs ~0.1-0.3 ms per polytope (bench/corridor), ~2-10 ms for a
-// 10 m path; decoding a 12 x 12 x 6 m window at 0.1 m a few ms. Both well inside the
-// 100 ms map period. Handlers never throw.
+// Time budget: well inside the 100 ms map period. A build costs ~0.1-0.3 ms per polytope
+// (bench/corridor; 0.25 ms for the 5 m, 2-polytope test path), decoding the 12 x 12 x 6 m
+// window at 0.1 m ~0.7 ms (test map), the map-change check one pass over the occupied
+// voxels near the path. Handlers never throw.
 #pragma once
 
 #include <cstdint>
