@@ -20,7 +20,10 @@ option(GUST_WITH_DDS "Build the DDS types, components and apps" ON)
 # which CMake treats as SYSTEM, so their warnings stay out.
 add_library(gust_warnings INTERFACE)
 target_compile_options(gust_warnings INTERFACE -Wall -Wextra -Wpedantic
-  $<$<BOOL:${GUST_WERROR}>:-Werror>)
+  $<$<BOOL:${GUST_WERROR}>:-Werror>
+  # GCC 12 reports false -Wrestrict overlaps inside std::string concatenation at -O2
+  # (a known GCC 12 regression).
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -57,7 +60,7 @@ if(GUST_WITH_DDS)
 endif()
 
 # Each component folder holds its algorithm library and its thin component class.
-set(GUST_ALL_COMPONENTS core msgs sim mapping force_estimator frontend corridor nmpc)
+set(GUST_ALL_COMPONENTS core msgs sim mapping force_estimator frontend corridor nmpc record)
 set(GUST_COMPONENTS ${GUST_ALL_COMPONENTS} CACHE STRING
   "Component folders to build (all by default; a subset speeds up work on one part)")
 foreach(c IN LISTS GUST_COMPONENTS)

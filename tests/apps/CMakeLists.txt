@@ -1,6 +1,6 @@
 # Apps: every gust_* answers --help and --version; gust_topic across processes
 # (domain ids 20-29).
-set(GUST_APPS gust_topic gust_sim gust_mapping)
+set(GUST_APPS gust_topic gust_sim gust_mapping gust_record gust_replay gust_bag gust_force_estimator gust_frontend gust_corridor)
 foreach(app IN LISTS GUST_APPS)
   if(TARGET ${app})
     add_test(NAME ${app}.help COMMAND ${app} --help)
@@ -10,12 +10,14 @@ foreach(app IN LISTS GUST_APPS)
   endif()
 endforeach()
 
-add_executable(gust_topic_tests gust_topic_test.cpp)
-target_link_libraries(gust_topic_tests PRIVATE GTest::gtest_main gust_warnings)
-target_compile_definitions(gust_topic_tests PRIVATE GUST_TOPIC="$<TARGET_FILE:gust_topic>"
-  GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(gust_topic_tests gust_topic)
-gtest_discover_tests(gust_topic_tests PROPERTIES TIMEOUT 90)
+if(TARGET gust_topic)
+  add_executable(gust_topic_tests gust_topic_test.cpp)
+  target_link_libraries(gust_topic_tests PRIVATE GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_topic_tests PRIVATE GUST_TOPIC="$<TARGET_FILE:gust_topic>"
+    GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(gust_topic_tests gust_topic)
+  gtest_discover_tests(gust_topic_tests PROPERTIES TIMEOUT 90)
+endif()
 
 
 if(TARGET gust_sim AND TARGET gust_mapping)
@@ -26,4 +28,15 @@ if(TARGET gust_sim AND TARGET gust_mapping)
     GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(gust_sim_mapping_tests gust_sim gust_mapping gust_topic)
   gtest_discover_tests(gust_sim_mapping_tests PROPERTIES TIMEOUT 90)
+endif()
+
+if(TARGET gust_record AND TARGET gust_sim AND TARGET gust_topic)
+  add_executable(gust_record_app_tests gust_record_test.cpp)
+  target_link_libraries(gust_record_app_tests PRIVATE GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_record_app_tests PRIVATE GUST_SIM="$<TARGET_FILE:gust_sim>"
+    GUST_RECORD="$<TARGET_FILE:gust_record>" GUST_BAG="$<TARGET_FILE:gust_bag>"
+    GUST_REPLAY="$<TARGET_FILE:gust_replay>" GUST_TOPIC="$<TARGET_FILE:gust_topic>"
+    GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(gust_record_app_tests gust_sim gust_record gust_bag gust_replay gust_topic)
+  gtest_discover_tests(gust_record_app_tests PROPERTIES TIMEOUT 120)
 endif()

@@ -54,6 +54,17 @@ class ChildProcess {
     return -1;
   }
 
+  // SIGKILL at once (a crash, as far as the child can tell).
+  int kill_now() {
+    if (pid_ <= 0) return status_;
+    kill(pid_, SIGKILL);
+    int st = 0;
+    waitpid(pid_, &st, 0);
+    pid_ = -1;
+    status_ = 137;
+    return status_;
+  }
+
   // SIGTERM, wait up to 3 s, then SIGKILL. Returns the exit code.
   int stop() {
     if (pid_ <= 0) return status_;

@@ -30,6 +30,23 @@ TEST(LockstepBus, TimersFireInTimeOrderAndTiesInCreationOrder) {
   EXPECT_EQ(bus.now(), 50 * kNsPerMs);
 }
 
+TEST(LockstepBus, OneShotsRunAfterDeliveriesAndBeforeTimersAtTheirTime) {
+  LockstepBus bus("uav1");
+  auto pub = bus.advertise<msg::Imu>("imu");
+  std::vector<std::string> log;
+  bus.subscribe<msg::Imu>("imu", [&](const msg::Imu&) { log.push_back("rx@" + std::to_string(bus.now())); });
+  bus.timer(10, [&] { log.push_back("timer@" + std::to_string(bus.now())); });
+  bus.schedule_at(10, [&] { log.push_back("once-a@" + std::to_string(bus.now())); });
+  bus.schedule_at(10, [&] {
+    log.push_back("once-b@" + std::to_string(bus.now()));
+    pub.publish(imu_at(bus.now(), 0.0));  // delivered before the timer at the same time
+    bus.schedule_at(15, [&] { log.push_back("once-c@" + std::to_string(bus.now())); });
+  });
+  bus.run_until(20);
+  EXPECT_EQ(log, (std::vector<std::string>{"once-a@10", "once-b@10", "rx@10", "timer@10", "once-c@15", "timer@20"}));
+  EXPECT_THROW(bus.schedule_at(5, [] {}), std::invalid_argument);
+}
+
 TEST(LockstepBus, PublishedSamplesArriveAfterTheCurrentHandlerWithLatency) {
   LockstepBus bus("uav1");
   auto pub = bus.advertise<msg::Imu>("imu");

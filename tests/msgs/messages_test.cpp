@@ -8,6 +8,8 @@
 #include <memory>
 #include <random>
 
+#include "gust/msgs/cdr.hpp"
+#include "gust/msgs/flat.hpp"
 #include "gust/msgs/messages.hpp"
 #include "gust/msgs/yaml.hpp"
 
@@ -67,6 +69,32 @@ TYPED_TEST(MessageTest, CdrRoundTripIsExact) {
     TypeParam out;
     ASSERT_TRUE(dds->deserialize(&payload, &out));
     EXPECT_TRUE(in == out) << to_yaml(in) << "\n---\n" << to_yaml(out);
+  }
+}
+
+TYPED_TEST(MessageTest, ErasedCdrBytesRoundTripAndCorruptBytesAreRefused) {
+  const MessageType& type = message_type<TypeParam>();
+  std::mt19937_64 rng(43);
+  TypeParam in;
+  fill(&in, rng);
+  std::vector<uint8_t> bytes;
+  ASSERT_TRUE(serialize_cdr(type, &in, &bytes));
+  TypeParam out;
+  ASSERT_TRUE(deserialize_cdr(type, bytes, &out));
+  EXPECT_TRUE(in == out);
+  // Every strict prefix that cuts into the data is refused, never a crash.
+  EXPECT_FALSE(deserialize_cdr(type, std::span<const uint8_t>(bytes.data(), 3), &out));
+  if (bytes.size() > 8) {
+    EXPECT_FALSE(deserialize_cdr(type, std::span<const uint8_t>(bytes.data(), bytes.size() / 2), &out));
+  }
+  int64_t stamp = 0;
+  uint32_t seq = 0;
+  if constexpr (requires(const TypeParam& t) { t.header(); }) {
+    ASSERT_TRUE(header_of(type, &in, &stamp, &seq));
+    EXPECT_EQ(stamp, in.header().stamp_ns());
+    EXPECT_EQ(seq, in.header().seq());
+  } else {
+    EXPECT_FALSE(header_of(type, &in, &stamp, &seq));
   }
 }
 
@@ -131,6 +159,27 @@ TEST(Messages, YamlInputErrorsNameTheField) {
   msg::NmpcStage st;
   EXPECT_FALSE(from_yaml("{safe_ellipsoid: [1, 2]}", &st, &e));
   EXPECT_NE(e.find("exactly 6 items"), std::string::npos) << e;
+}
+
+TEST(Messages, JsonAndColumnsFlattenEveryField) {
+  msg::Odometry o;
+  o.header(make_header(1500, 7, "world"));
+  o.position().x(1.25);
+  o.velocity().z(std::numeric_limits<double>::quiet_NaN());
+  std::string json;
+  ASSERT_TRUE(to_json(message_type<msg::Odometry>(), &o, &json));
+  EXPECT_EQ(json.rfind("{\"header\":{\"stamp_ns\":1500,\"seq\":7,\"frame_id\":\"world\"},\"position\":{\"x\":1.25,", 0), 0u)
+      << json;
+  EXPECT_NE(json.find("\"z\":null"), std::string::npos) << json;
+  std::vector<std::pair<std::string, std::string>> cols;
+  ASSERT_TRUE(to_columns(message_type<msg::Odometry>(), &o, &cols));
+  ASSERT_GT(cols.size(), 8u);
+  EXPECT_EQ(cols[0], (std::pair<std::string, std::string>{"header.stamp_ns", "1500"}));
+  EXPECT_EQ(cols[3], (std::pair<std::string, std::string>{"position.x", "1.25"}));
+  msg::RotorSpeeds r;
+  r.speeds({1.5, 2.0});
+  ASSERT_TRUE(to_columns(message_type<msg::RotorSpeeds>(), &r, &cols));
+  EXPECT_EQ(cols.back(), (std::pair<std::string, std::string>{"speeds", "[1.5,2]"}));
 }
 
 TEST(Messages, LongSequencesAreElidedInEcho) {

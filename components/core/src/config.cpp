@@ -50,6 +50,8 @@ template <>
 const char* type_name<Eigen::Vector3d>() { return "a list of 3 finite numbers [x, y, z]"; }
 template <>
 const char* type_name<std::vector<double>>() { return "a list of finite numbers"; }
+template <>
+const char* type_name<std::vector<std::string>>() { return "a list of strings"; }
 
 // Scalar decoding that refuses what yaml-cpp would silently accept (e.g. 1.5 as int).
 template <class T>
@@ -91,6 +93,15 @@ bool decode<std::vector<double>>(const YAML::Node& n, std::vector<double>* out) 
   out->resize(n.size());
   for (size_t i = 0; i < n.size(); ++i)
     if (!decode<double>(n[i], &(*out)[i])) return false;
+  return true;
+}
+
+template <>
+bool decode<std::vector<std::string>>(const YAML::Node& n, std::vector<std::string>* out) {
+  if (!n.IsSequence()) return false;
+  out->resize(n.size());
+  for (size_t i = 0; i < n.size(); ++i)
+    if (!decode_scalar(n[i], &(*out)[i])) return false;
   return true;
 }
 
@@ -278,6 +289,7 @@ GUST_CONFIG_INSTANTIATE(double)
 GUST_CONFIG_INSTANTIATE(std::string)
 GUST_CONFIG_INSTANTIATE(Eigen::Vector3d)
 GUST_CONFIG_INSTANTIATE(std::vector<double>)
+GUST_CONFIG_INSTANTIATE(std::vector<std::string>)
 #undef GUST_CONFIG_INSTANTIATE
 
 }  // namespace gust

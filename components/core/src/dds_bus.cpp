@@ -157,6 +157,12 @@ struct DdsBus::Impl : public dds::DomainParticipantListener {
     const std::string tname = spec.type->name;
     if (!types.count(tname)) {
       dds::TypeSupport ts(spec.type->make_dds_type());
+      // Do not announce TypeObjects in discovery: Fast DDS 2.9 fails to build a dynamic
+      // type from one with a sequence of structs (ReferencePath, Corridor: "unsupported
+      // type kind: 242"), and after that failure the participant stops delivering data.
+      // Peers match on type names, which every Gust process shares.
+      ts->auto_fill_type_object(false);
+      ts->auto_fill_type_information(false);
       if (ts.register_type(participant) != ReturnCode_t::RETCODE_OK)
         throw std::runtime_error("DdsBus: cannot register type " + tname);
       types.emplace(tname, ts);

@@ -48,6 +48,14 @@ void LockstepBus::timer(TimeNs period, std::function<void()> handler) {
   push(std::move(e));
 }
 
+void LockstepBus::schedule_at(TimeNs t, std::function<void()> handler) {
+  if (t < now_) throw std::invalid_argument("LockstepBus::schedule_at: time is in the past");
+  Event e;
+  e.time = t;
+  e.once = std::make_shared<std::function<void()>>(std::move(handler));
+  push(std::move(e));
+}
+
 std::unique_ptr<ErasedPublisher> LockstepBus::advertise_untyped(const TopicSpec& spec) {
   return std::make_unique<LockstepPublisher>(this, &typed_topic(spec));
 }
@@ -113,6 +121,8 @@ uint64_t LockstepBus::run_until(TimeNs t_end) {
       next.timer = e.timer;
       push(std::move(next));
       timers_[e.timer].handler();
+    } else if (e.once) {
+      (*e.once)();
     } else {
       e.topic->subs[e.sub].handler(e.msg.get());
     }

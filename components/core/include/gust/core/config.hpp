@@ -72,7 +72,8 @@ class ConfigNode {
 
   bool has(const std::string& key) const;
   // Optional key: `fallback` when absent. Supported T: bool, int, int64_t, uint32_t,
-  // double, std::string, Eigen::Vector3d (a 3-element list), std::vector<double>.
+  // double, std::string, Eigen::Vector3d (a 3-element list), std::vector<double>,
+  // std::vector<std::string>.
   template <class T>
   T get(const std::string& key, const T& fallback, const Rule<T>& rule = {}) const;
   template <class T>

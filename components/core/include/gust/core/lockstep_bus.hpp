@@ -31,6 +31,11 @@ class LockstepBus final : public Bus {
   std::unique_ptr<ErasedPublisher> advertise_untyped(const TopicSpec& spec) override;
   void subscribe_untyped(const TopicSpec& spec, ErasedHandler handler) override;
 
+  // One-shot call at time t (>= now()), e.g. a replayer publishing a recorded sample at its
+  // original receive time. At equal times it runs after deliveries and before periodic
+  // timers, in scheduling order.
+  void schedule_at(TimeNs t, std::function<void()> handler);
+
   // Delivery latency for a topic (resolved or relative name), default 0.
   void set_latency(const std::string& topic, TimeNs latency);
 
@@ -65,16 +70,20 @@ class LockstepBus final : public Bus {
   struct Event {
     TimeNs time;
     uint64_t seq;
-    // Either a timer index or a delivery to one subscriber.
+    // A delivery to one subscriber, a one-shot call, or a timer tick (timer >= 0).
     int timer = -1;
     Topic* topic = nullptr;
     size_t sub = 0;
     std::shared_ptr<void> msg;
-    // Order: time; at equal times deliveries (in publish order) before timer ticks (in
-    // timer registration order), as DdsBus runs its queue before its timers.
+    std::shared_ptr<std::function<void()>> once;
+    // 0 delivery, 1 one-shot, 2 timer.
+    int rank() const { return timer >= 0 ? 2 : (once ? 1 : 0); }
+    // Order: time; at equal times deliveries (in publish order), then one-shots (in
+    // scheduling order), then timer ticks (in timer registration order), as DdsBus runs
+    // its queue before its timers.
     bool operator>(const Event& o) const {
       if (time != o.time) return time > o.time;
-      if ((timer >= 0) != (o.timer >= 0)) return timer >= 0;
+      if (rank() != o.rank()) return rank() > o.rank();
       return timer >= 0 ? timer > o.timer : seq > o.seq;
     }
   };

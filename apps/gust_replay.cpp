@@ -1,0 +1,158 @@
+// gust_replay: publishes a recording back at its original timing.
+//   gust_replay flight.db                                   all topics, real time, over DDS
+//   gust_replay flight.db --include imu --include rotor_speeds --include pose_measurement
+//       --include depth_points                              sensors only: run the stack live
+//   gust_replay flight.db --rate 2 --offset 10 --loop --remap imu:=imu_raw
+//   gust_replay flight.db --lockstep --run mapping --output out.db --json
+//       feeds the recording into in-process components as fast as possible, records their
+//       outputs, and prints a digest: identical on every run (regression use).
+#include <chrono>
+#include <iostream>
+#include <thread>
+
+#include "gust/core/app.hpp"
+#include "gust/core/lockstep_bus.hpp"
+#include "gust/record/recorder.hpp"
+#include "gust/record/replayer.hpp"
+#include "in_process.hpp"
+
+namespace {
+
+// FNV-1a 64 over every recorded output (topic, receive time, bytes).
+uint64_t digest_of(const std::string& path) {
+  gust::record::BagReader reader(path);
+  uint64_t h = 1469598103934665603ull;
+  const auto mix = [&](const void* p, size_t n) {
+    for (size_t i = 0; i < n; ++i) h = (h ^ static_cast<const uint8_t*>(p)[i]) * 1099511628211ull;
+  };
+  auto cursor = reader.read();
+  gust::record::BagMessage m;
+  while (cursor.next(&m)) {
+    const std::string& name = reader.topic_by_id(m.topic_id)->name;
+    mix(name.data(), name.size());
+    mix(&m.receive_ns, sizeof(m.receive_ns));
+    mix(m.data.data(), m.data.size());
+  }
+  return h;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"gust_replay: publish a Gust recording at its original timing, or into in-process components",
+               "gust_replay"};
+  gust::AppOptions opt;
+  std::string path, output;
+  gust::record::ReplayOptions ro;
+  std::vector<std::string> include, remaps, runs;
+  double wait_s = 1.0;
+  bool lockstep = false, json = false, overwrite = false;
+  gust::add_common_options(cli, &opt, false);
+  cli.add_option("file", path, "bag file")->required()->check(CLI::ExistingFile);
+  cli.add_option("--rate", ro.rate, "playback speed factor")->capture_default_str();
+  cli.add_option("--offset", ro.offset_s, "start this many seconds into the recording")->capture_default_str();
+  cli.add_flag("--loop", ro.loop, "start over at the end");
+  cli.add_option("--include", include, "glob on recorded topic names (repeatable; default '*')");
+  cli.add_option("--exclude", ro.exclude, "glob on recorded topic names to leave out (repeatable)");
+  cli.add_option("--remap", remaps, "FROM:=TO, publish recorded topic FROM as TO (repeatable)");
+  cli.add_option("--wait", wait_s, "DDS: seconds for discovery before the first sample")->capture_default_str();
+  cli.add_flag("--lockstep", lockstep, "run --run components in-process on the recording's clock, fast");
+  cli.add_option("--run", runs,
+                 "with --lockstep: COMPONENT or COMPONENT=CONFIG to run in-process (repeatable): " +
+                     gust::apps::in_process_names());
+  cli.add_option("-o,--output", output, "with --lockstep: bag file for the components' outputs");
+  cli.add_flag("--overwrite", overwrite, "replace an existing --output file");
+  cli.add_flag("--json", json, "print a JSON summary line at the end");
+  CLI11_PARSE(cli, argc, argv);
+
+  return gust::run_main("gust_replay", opt, [&]() -> int {
+    if (!include.empty()) ro.include = include;
+    for (const auto& r : remaps) {
+      const size_t p = r.find(":=");
+      if (p == std::string::npos || p == 0 || p + 2 == r.size())
+        throw gust::ConfigError("--remap '" + r + "': expected FROM:=TO");
+      ro.remap[r.substr(0, p)] = r.substr(p + 2);
+    }
+    if (const std::string e = ro.validate(); !e.empty()) throw gust::ConfigError("replay: " + e);
+    if (!lockstep && (!runs.empty() || !output.empty()))
+      throw gust::ConfigError("--run and --output need --lockstep");
+    const auto& stop = gust::install_stop_signals();
+    gust::record::BagReader reader(path);
+    const auto info = reader.info();
+    const auto t0 = std::chrono::steady_clock::now();
+    std::string summary;
+
+    if (lockstep) {
+      if (runs.empty()) throw gust::ConfigError("--lockstep needs at least one --run COMPONENT");
+      // The bus clock is the recording's: replayed samples arrive at their original times.
+      gust::LockstepBus bus(opt.vehicle, reader.start_ns());
+      std::vector<std::unique_ptr<gust::apps::InProcessComponent>> components;
+      for (const auto& r : runs) {
+        const size_t eq = r.find('=');
+        const std::string name = r.substr(0, eq);
+        const std::string config = eq == std::string::npos ? "" : r.substr(eq + 1);
+        const auto& reg = gust::apps::in_process_components();
+        auto it = reg.find(name);
+        if (it == reg.end())
+          throw gust::ConfigError("--run '" + name + "': unknown component (built: " + gust::apps::in_process_names() + ")");
+        components.push_back(it->second(bus, config));
+      }
+      gust::record::Replayer replayer(bus, reader, ro);
+      std::unique_ptr<gust::record::BagWriter> writer;
+      std::unique_ptr<gust::record::Recorder> recorder;
+      if (!output.empty()) {
+        gust::record::BagWriterOptions wo;
+        wo.software_version = gust::version_string();
+        wo.vehicle = opt.vehicle;
+        wo.start_ns = bus.now();
+        writer = std::make_unique<gust::record::BagWriter>(output, wo, overwrite);
+        gust::record::RecorderConfig rc;
+        rc.exclude = replayer.topics();  // the inputs are in the source file already
+        recorder = std::make_unique<gust::record::Recorder>(bus, *writer, rc);
+      }
+      replayer.schedule_exact(bus);
+      // One simulated second past the last sample lets the components finish.
+      const gust::TimeNs end = info.last_receive_ns + gust::kNsPerSec;
+      gust::TimeNs next_progress = bus.now() + 10 * gust::kNsPerSec;
+      while (!stop && bus.now() < end) {
+        bus.run_until(std::min(end, bus.now() + gust::kNsPerSec));
+        if (bus.now() >= next_progress) {
+          spdlog::info("replay: {:.0f} of {:.0f} s", gust::to_sec(bus.now() - reader.start_ns()),
+                       gust::to_sec(end - reader.start_ns()));
+          next_progress += 10 * gust::kNsPerSec;
+        }
+      }
+      if (writer) writer->close();
+      summary = "{\"published\":" + std::to_string(replayer.published()) +
+                ",\"decode_errors\":" + std::to_string(replayer.decode_errors());
+      if (writer) {
+        char hex[32];
+        std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(digest_of(output)));
+        summary += ",\"outputs\":" + std::to_string(writer->committed_count()) + ",\"output_digest\":\"" + hex + "\"";
+      }
+    } else {
+      gust::DdsBus bus(gust::make_dds_options(opt, "gust_replay"));
+      std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));  // discovery
+      gust::record::Replayer replayer(bus, reader, ro);
+      replayer.run_on_timer(gust::kNsPerMs);
+      spdlog::info("replay: {} topics from {} ({:.1f} s at x{})", replayer.topics().size(), path, info.duration_s(),
+                   ro.rate);
+      bus.timer(100 * gust::kNsPerMs, [&] {
+        if (replayer.finished()) bus.stop();
+      });
+      bus.spin(&stop);
+      summary = "{\"published\":" + std::to_string(replayer.published()) +
+                ",\"decode_errors\":" + std::to_string(replayer.decode_errors()) +
+                ",\"loops\":" + std::to_string(replayer.loops());
+      if (!replayer.error().empty()) {
+        spdlog::error("replay: {}", replayer.error());
+        return 1;
+      }
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary += ",\"wall_s\":" + std::to_string(wall) + "}";
+    spdlog::info("replay: {}", summary);
+    if (json) std::cout << summary << std::endl;
+    return 0;
+  });
+}

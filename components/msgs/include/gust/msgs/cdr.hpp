@@ -1,0 +1,22 @@
+// CDR bytes of type-erased samples, exactly as Fast DDS puts them on the wire (the 4-byte
+// encapsulation header first). The recorder stores these; the replayer turns them back
+// into samples.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "gust/core/bus.hpp"
+
+namespace gust::msgs {
+
+// False only if the type's serializer fails (it does not for Gust types).
+bool serialize_cdr(const MessageType& type, const void* msg, std::vector<uint8_t>* out);
+// False for bytes that do not decode as `type` (truncated, corrupt, another type).
+bool deserialize_cdr(const MessageType& type, std::span<const uint8_t> bytes, void* msg);
+
+// The Header of a sample whose type has one (every topic type); false otherwise.
+bool header_of(const MessageType& type, const void* msg, int64_t* stamp_ns, uint32_t* seq);
+
+}  // namespace gust::msgs

@@ -1,0 +1,208 @@
+// Record a lockstep run, replay its sensor topics into the same components and get the
+// same outputs, bit for bit; replay timing, remapping, looping and bad samples.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "gust/core/lockstep_bus.hpp"
+#include "gust/mapping/mapping_component.hpp"
+#include "gust/msgs/cdr.hpp"
+#include "gust/msgs/messages.hpp"
+#include "gust/record/recorder.hpp"
+#include "gust/record/replayer.hpp"
+#include "gust/sim/sim_component.hpp"
+
+namespace gust::record {
+namespace {
+
+std::string temp_path(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("gust_record_test_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto p = dir / name;
+  for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(p.string() + s);
+  return p.string();
+}
+
+struct Sample {
+  std::string topic;
+  TimeNs receive_ns;
+  std::vector<uint8_t> data;
+  bool operator==(const Sample&) const = default;
+};
+
+std::vector<Sample> samples_of(const std::string& path, const std::string& topic) {
+  BagReader r(path);
+  const BagTopic* t = r.find_topic(topic);
+  if (!t) return {};
+  BagQuery q;
+  q.topic_ids = {t->id};
+  auto c = r.read(q);
+  BagMessage m;
+  std::vector<Sample> out;
+  while (c.next(&m)) out.push_back({topic, m.receive_ns, m.data});
+  return out;
+}
+
+// gust_sim + gust_mapping in lockstep for 4 s of forest flight, everything recorded.
+std::string record_live_run() {
+  const std::string path = temp_path("live.db");
+  LockstepBus bus;
+  sim::Scenario scenario = sim::load_scenario_file(GUST_SOURCE_DIR "/config/scenarios/forest_wind.yaml");
+  sim::SimComponent sim(bus, scenario, sim::SimComponentConfig{});
+  mapping::MappingComponent mapping(bus, mapping::MappingComponentConfig{});
+  BagWriterOptions wo;
+  wo.start_ns = bus.now();
+  BagWriter writer(path, wo);
+  Recorder recorder(bus, writer, RecorderConfig{});
+  bus.run_until(4 * kNsPerSec);
+  EXPECT_FALSE(recorder.failed());
+  EXPECT_GT(recorder.recorded(), 2000u);
+  writer.close();
+  return path;
+}
+
+// The recording's depth clouds into a fresh mapping component; its maps recorded.
+std::string replay_into_mapping(const std::string& live, const std::string& name) {
+  const std::string path = temp_path(name);
+  BagReader reader(live);
+  LockstepBus bus("uav1", reader.start_ns());
+  mapping::MappingComponent mapping(bus, mapping::MappingComponentConfig{});
+  ReplayOptions ro;
+  ro.include = {"imu", "rotor_speeds", "pose_measurement", "depth_points"};
+  Replayer replayer(bus, reader, ro);
+  BagWriterOptions wo;
+  wo.start_ns = bus.now();
+  BagWriter writer(path, wo);
+  RecorderConfig rc;
+  rc.include = {"occupancy_map"};
+  Recorder recorder(bus, writer, rc);
+  replayer.schedule_exact(bus);
+  bus.run_until(reader.info().last_receive_ns + kNsPerSec);
+  EXPECT_TRUE(replayer.finished());
+  EXPECT_EQ(replayer.decode_errors(), 0u);
+  writer.close();
+  return path;
+}
+
+TEST(RecordReplay, ReplayedSensorsGiveTheLiveRunsMapsBitForBit) {
+  const std::string live = record_live_run();
+  BagReader reader(live);
+  const BagInfo info = reader.info();
+  EXPECT_EQ(info.topics.size(), msgs::topic_catalog().size());
+  for (const auto& t : info.topics) EXPECT_EQ(t.gap_count, 0u) << t.name;
+  EXPECT_NEAR(static_cast<double>(reader.find_topic("imu")->message_count), 1600, 2);
+
+  const auto live_maps = samples_of(live, "occupancy_map");
+  ASSERT_GT(live_maps.size(), 20u);
+  const std::string replay1 = replay_into_mapping(live, "replay1.db");
+  const std::string replay2 = replay_into_mapping(live, "replay2.db");
+  auto maps1 = samples_of(replay1, "occupancy_map");
+  // The replay runs a second past the recording's end; compare the recorded span.
+  std::erase_if(maps1, [](const Sample& s) { return s.receive_ns > 4 * kNsPerSec; });
+  EXPECT_EQ(maps1.size(), live_maps.size());
+  EXPECT_TRUE(maps1 == live_maps) << "same maps at the same bus times";
+  auto maps2 = samples_of(replay2, "occupancy_map");
+  std::erase_if(maps2, [](const Sample& s) { return s.receive_ns > 4 * kNsPerSec; });
+  EXPECT_TRUE(maps2 == maps1) << "and on every run";
+}
+
+// A small recording of imu samples at 10 ms made by hand.
+std::string imu_bag(const std::string& name, int n, bool corrupt_third = false) {
+  const std::string path = temp_path(name);
+  BagWriterOptions wo;
+  wo.start_ns = 0;
+  BagWriter w(path, wo);
+  const int64_t t = w.add_topic("imu", message_type<msg::Imu>().name, "sensor");
+  for (int i = 0; i < n; ++i) {
+    msg::Imu m;
+    m.header(msgs::make_header(10 * kNsPerMs * (i + 1), static_cast<uint32_t>(i), "body"));
+    m.linear_acceleration().x(i);
+    std::vector<uint8_t> bytes;
+    EXPECT_TRUE(msgs::serialize_cdr(message_type<msg::Imu>(), &m, &bytes));
+    if (corrupt_third && i == 2) bytes.resize(6);
+    w.write(t, 10 * kNsPerMs * (i + 1), m.header().stamp_ns(), m.header().seq(), bytes);
+  }
+  return path;
+}
+
+TEST(Replayer, RateOffsetRemapAndLoopShapeTheTiming) {
+  const std::string path = imu_bag("timing.db", 10);
+  BagReader reader(path);
+  LockstepBus bus("uav1", 5 * kNsPerSec);
+  ReplayOptions ro;
+  ro.rate = 2.0;
+  ro.offset_s = 0.03;  // skip the first two samples (10, 20 ms)
+  ro.remap = {{"imu", "imu_raw"}};
+  ro.loop = true;
+  Replayer replayer(bus, reader, ro);
+  std::vector<std::pair<TimeNs, double>> got;
+  bus.subscribe<msg::Imu>("imu_raw", [&](const msg::Imu& m) { got.emplace_back(bus.now(), m.linear_acceleration().x()); });
+  replayer.schedule_exact(bus);
+  bus.run_until(5 * kNsPerSec + 100 * kNsPerMs);
+  ASSERT_GE(got.size(), 12u);
+  // Sample 2 (30 ms) is at offset 0; then every 10 ms of recording is 5 ms of bus time.
+  EXPECT_EQ(got[0], (std::pair<TimeNs, double>{5 * kNsPerSec, 2.0}));
+  EXPECT_EQ(got[1], (std::pair<TimeNs, double>{5 * kNsPerSec + 5 * kNsPerMs, 3.0}));
+  EXPECT_EQ(got[7].second, 9.0);
+  // The loop starts over one millisecond (of recording) after the last sample.
+  EXPECT_EQ(got[8].second, 2.0);
+  EXPECT_EQ(got[8].first - got[7].first, kNsPerMs / 2);
+  EXPECT_GE(replayer.loops(), 1u);
+  EXPECT_EQ(replayer.topics(), (std::vector<std::string>{"imu_raw"}));
+}
+
+TEST(Replayer, CorruptSamplesAreSkippedAndCountedUnknownTypesRefused) {
+  const std::string path = imu_bag("corrupt.db", 5, true);
+  BagReader reader(path);
+  LockstepBus bus;
+  Replayer replayer(bus, reader, ReplayOptions{});
+  int n = 0;
+  bus.subscribe<msg::Imu>("imu", [&](const msg::Imu&) { ++n; });
+  replayer.schedule_exact(bus);
+  bus.run_until(kNsPerSec);
+  EXPECT_EQ(n, 4);
+  EXPECT_EQ(replayer.decode_errors(), 1u);
+  EXPECT_TRUE(replayer.finished());
+
+  const std::string alien = temp_path("alien.db");
+  {
+    BagWriter w(alien, {});
+    w.add_topic("thing", "other::Thing", "sensor");
+  }
+  BagReader alien_reader(alien);
+  try {
+    Replayer r(bus, alien_reader, ReplayOptions{});
+    ADD_FAILURE() << "unknown type accepted";
+  } catch (const BagError& e) {
+    EXPECT_NE(std::string(e.what()).find("topic 'thing' has type 'other::Thing', which this build does not know"),
+              std::string::npos)
+        << e.what();
+  }
+  ReplayOptions none;
+  none.include = {"nothing*"};
+  EXPECT_THROW(Replayer(bus, reader, none), BagError);
+  ReplayOptions bad;
+  bad.rate = 0;
+  EXPECT_THROW(Replayer(bus, reader, bad), std::invalid_argument);
+}
+
+TEST(RecorderConfig, LoadsPatternsAndRejectsBadValues) {
+  auto root = ConfigNode::load_string("include: ['imu', 'pose_*']\nexclude: ['pose_x']\nflush_period_s: 0.2\n", "<t>");
+  const RecorderConfig c = RecorderConfig::load(root);
+  root.finish();
+  EXPECT_EQ(c.include, (std::vector<std::string>{"imu", "pose_*"}));
+  EXPECT_TRUE(topic_selected("pose_measurement", c.include, c.exclude));
+  EXPECT_FALSE(topic_selected("pose_x", c.include, c.exclude));
+  EXPECT_FALSE(topic_selected("odometry", c.include, c.exclude));
+  auto bad = ConfigNode::load_string("flush_period_s: 0\n", "<bad>");
+  try {
+    RecorderConfig::load(bad);
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("flush_period_s"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace gust::record
