@@ -40,5 +40,5 @@ solver:
   qp_max_iterations: 40
   qp_tolerance: 1.0e-6
   sqp_max_iterations: 50
-  sqp_tolerance: 1.0e-8
+  sqp_tolerance: 1.0e-7
   usable_violation: 0.2   # m

@@ -59,7 +59,7 @@ struct NmpcConfig {
   // Solver (`solver.*`).
   QpOptions qp;                     // qp.max_iterations, tolerances
   int sqp_max_iterations = 50;      // converged mode
-  double sqp_tolerance = 1e-8;      // converged mode: KKT residual (inf-norm)
+  double sqp_tolerance = 1e-7;      // converged mode: KKT residual (inf-norm, absolute)
   // A solve whose worst corridor violation exceeds this (m) is flagged not usable.
   double usable_violation = 0.2;
 
