@@ -5,8 +5,10 @@
 //   gust_replay flight.db --rate 2 --offset 10 --loop --remap imu:=imu_raw
 //   gust_replay flight.db --lockstep --run mapping --output out.db --json
 //       feeds the recording into in-process components as fast as possible, records their
-//       outputs, and prints a digest: identical on every run (regression use).
+//       outputs, and prints a digest per output topic: identical on every run (regression
+//       use; topics carrying wall-clock solve times excepted).
 #include <chrono>
+#include <map>
 #include <iostream>
 #include <thread>
 
@@ -18,22 +20,29 @@
 
 namespace {
 
-// FNV-1a 64 over every recorded output (topic, receive time, bytes).
-uint64_t digest_of(const std::string& path) {
+// FNV-1a 64 per output topic over (receive time, bytes), as hex. Per topic because some
+// messages carry wall-clock solve times (external_force.solve_ms, nmpc_status): those
+// topics differ run to run by design, the others must not.
+std::string digests_json(const std::string& path) {
   gust::record::BagReader reader(path);
-  uint64_t h = 1469598103934665603ull;
-  const auto mix = [&](const void* p, size_t n) {
-    for (size_t i = 0; i < n; ++i) h = (h ^ static_cast<const uint8_t*>(p)[i]) * 1099511628211ull;
+  std::map<std::string, uint64_t> h;
+  const auto mix = [](uint64_t* x, const void* p, size_t n) {
+    for (size_t i = 0; i < n; ++i) *x = (*x ^ static_cast<const uint8_t*>(p)[i]) * 1099511628211ull;
   };
   auto cursor = reader.read();
   gust::record::BagMessage m;
   while (cursor.next(&m)) {
-    const std::string& name = reader.topic_by_id(m.topic_id)->name;
-    mix(name.data(), name.size());
-    mix(&m.receive_ns, sizeof(m.receive_ns));
-    mix(m.data.data(), m.data.size());
+    auto [it, fresh] = h.try_emplace(reader.topic_by_id(m.topic_id)->name, 1469598103934665603ull);
+    mix(&it->second, &m.receive_ns, sizeof(m.receive_ns));
+    mix(&it->second, m.data.data(), m.data.size());
   }
-  return h;
+  std::string out = "{";
+  for (const auto& [topic, x] : h) {
+    char hex[40];
+    std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(x));
+    out += (out.size() > 1 ? ",\"" : "\"") + topic + "\":\"" + hex + "\"";
+  }
+  return out + "}";
 }
 
 }  // namespace
@@ -126,9 +135,8 @@ int main(int argc, char** argv) {
       summary = "{\"published\":" + std::to_string(replayer.published()) +
                 ",\"decode_errors\":" + std::to_string(replayer.decode_errors());
       if (writer) {
-        char hex[32];
-        std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(digest_of(output)));
-        summary += ",\"outputs\":" + std::to_string(writer->committed_count()) + ",\"output_digest\":\"" + hex + "\"";
+        summary += ",\"outputs\":" + std::to_string(writer->committed_count()) +
+                   ",\"output_digests\":" + digests_json(output);
       }
     } else {
       gust::DdsBus bus(gust::make_dds_options(opt, "gust_replay"));

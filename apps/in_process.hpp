@@ -14,6 +14,15 @@
 #ifdef GUST_HAVE_MAPPING
 #include "gust/mapping/mapping_component.hpp"
 #endif
+#ifdef GUST_HAVE_FORCE_ESTIMATOR
+#include "gust/force_estimator/force_estimator_component.hpp"
+#endif
+#ifdef GUST_HAVE_FRONTEND
+#include "gust/frontend/frontend_component.hpp"
+#endif
+#ifdef GUST_HAVE_CORRIDOR
+#include "gust/corridor/corridor_component.hpp"
+#endif
 
 namespace gust::apps {
 
@@ -31,16 +40,31 @@ struct Holder final : InProcessComponent {
 
 using ComponentFactory = std::function<std::unique_ptr<InProcessComponent>(Bus&, const std::string& config_path)>;
 
+// Every component has Config::load(ConfigNode) and Component(Bus&, const Config&).
+template <class Component, class Config>
+ComponentFactory factory() {
+  return [](Bus& bus, const std::string& path) -> std::unique_ptr<InProcessComponent> {
+    auto root = load_config(path);
+    const auto config = Config::load(root);
+    root.finish();
+    return std::make_unique<Holder<Component>>(bus, config);
+  };
+}
+
 inline const std::map<std::string, ComponentFactory>& in_process_components() {
   static const std::map<std::string, ComponentFactory> registry{
 #ifdef GUST_HAVE_MAPPING
-      {"mapping",
-       [](Bus& bus, const std::string& path) -> std::unique_ptr<InProcessComponent> {
-         auto root = load_config(path);
-         const auto config = mapping::MappingComponentConfig::load(root);
-         root.finish();
-         return std::make_unique<Holder<mapping::MappingComponent>>(bus, config);
-       }},
+      {"mapping", factory<mapping::MappingComponent, mapping::MappingComponentConfig>()},
+#endif
+#ifdef GUST_HAVE_FORCE_ESTIMATOR
+      {"force_estimator",
+       factory<force_estimator::ForceEstimatorComponent, force_estimator::ForceEstimatorComponentConfig>()},
+#endif
+#ifdef GUST_HAVE_FRONTEND
+      {"frontend", factory<frontend::FrontendComponent, frontend::FrontendComponentConfig>()},
+#endif
+#ifdef GUST_HAVE_CORRIDOR
+      {"corridor", factory<corridor::CorridorComponent, corridor::CorridorComponentConfig>()},
 #endif
   };
   return registry;

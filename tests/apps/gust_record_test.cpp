@@ -48,6 +48,19 @@ TEST(GustRecord, RecordsTheSimulatorsFullSensorLoadWithoutLoss) {
     EXPECT_GT(cg.first, 0) << t << "\n" << json;
     EXPECT_EQ(cg.second, 0) << t << " lost samples\n" << json;
   }
+  // Replayed in lockstep into an in-process mapping: the same maps on every run.
+  std::string digests[2];
+  for (int i = 0; i < 2; ++i) {
+    ChildProcess replay({GUST_REPLAY, bag, "--lockstep", "--include", "depth_points", "--run", "mapping", "-o",
+                         bag + ".out" + std::to_string(i), "--overwrite", "--json", "--log-level", "warn"},
+                        "record_replay" + std::to_string(i) + ".log");
+    ASSERT_EQ(replay.wait(60.0), 0) << replay.output();
+    const std::string out = replay.output();
+    const size_t p = out.find("\"occupancy_map\":\"");
+    ASSERT_NE(p, std::string::npos) << out;
+    digests[i] = out.substr(p, 36);
+  }
+  EXPECT_EQ(digests[0], digests[1]);
   // Export works on what was recorded.
   ChildProcess csv({GUST_BAG, "export", bag, "ground_truth", "--format", "csv", "-o", bag + ".csv"}, "record_csv.log");
   ASSERT_EQ(csv.wait(20.0), 0) << csv.output();

@@ -2,10 +2,11 @@ add_executable(gust_bag_tests bag_test.cpp)
 target_link_libraries(gust_bag_tests PRIVATE gust_record_lib SQLite::SQLite3 GTest::gtest_main gust_warnings)
 gtest_discover_tests(gust_bag_tests)
 
-if(TARGET gust_record_component AND TARGET gust_sim_component AND TARGET gust_mapping_component)
+if(TARGET gust_record_component AND TARGET gust_sim_component AND TARGET gust_mapping_component
+   AND TARGET gust_force_estimator_component)
   add_executable(gust_record_replay_tests record_replay_test.cpp)
   target_link_libraries(gust_record_replay_tests PRIVATE gust_record_component gust_sim_component
-    gust_mapping_component GTest::gtest_main gust_warnings)
+    gust_mapping_component gust_force_estimator_component GTest::gtest_main gust_warnings)
   target_compile_definitions(gust_record_replay_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(gust_record_replay_tests)
 endif()

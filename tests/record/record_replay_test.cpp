@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "gust/core/lockstep_bus.hpp"
+#include "gust/force_estimator/force_estimator_component.hpp"
 #include "gust/mapping/mapping_component.hpp"
 #include "gust/msgs/cdr.hpp"
 #include "gust/msgs/messages.hpp"
@@ -107,6 +108,69 @@ TEST(RecordReplay, ReplayedSensorsGiveTheLiveRunsMapsBitForBit) {
   EXPECT_TRUE(maps2 == maps1) << "and on every run";
 }
 
+// The regression case: record sim + force estimator live, replay only the sensor
+// topics into a fresh estimator, and get the live run's forces exactly.
+force_estimator::ForceEstimatorComponentConfig estimator_config(const sim::Scenario& s) {
+  force_estimator::ForceEstimatorComponentConfig c;
+  c.estimator.mass_kg = s.vehicle.mass_kg;
+  c.estimator.thrust_coefficient = s.vehicle.thrust_coefficient;
+  c.estimator.drag_coefficient = s.vehicle.drag_coefficient;
+  c.estimator.max_solve_time_s = 10.0;  // iteration cap only: wall time would break identity
+  return c;
+}
+
+TEST(RecordReplay, ReplayedSensorsGiveTheLiveRunsForcesExactly) {
+  sim::Scenario scenario = sim::load_scenario_file(GUST_SOURCE_DIR "/config/scenarios/payload.yaml");
+  scenario.sensors.depth.enabled = false;
+  const std::string live = temp_path("live_force.db");
+  {
+    LockstepBus bus;
+    sim::SimComponent sim(bus, scenario, sim::SimComponentConfig{});
+    force_estimator::ForceEstimatorComponent fe(bus, estimator_config(scenario));
+    BagWriterOptions wo;
+    wo.start_ns = bus.now();
+    BagWriter writer(live, wo);
+    RecorderConfig rc;
+    rc.include = {"imu", "rotor_speeds", "pose_measurement", "external_force"};
+    Recorder recorder(bus, writer, rc);
+    bus.run_until(4 * kNsPerSec);
+  }
+  const auto live_forces = samples_of(live, "external_force");
+  ASSERT_GT(live_forces.size(), 60u);  // 20 Hz keyframes
+  const std::string replayed = temp_path("replayed_force.db");
+  {
+    BagReader reader(live);
+    LockstepBus bus("uav1", reader.start_ns());
+    force_estimator::ForceEstimatorComponent fe(bus, estimator_config(scenario));
+    ReplayOptions ro;
+    ro.include = {"imu", "rotor_speeds", "pose_measurement"};
+    Replayer replayer(bus, reader, ro);
+    BagWriterOptions wo;
+    wo.start_ns = bus.now();
+    BagWriter writer(replayed, wo);
+    RecorderConfig rc;
+    rc.include = {"external_force"};
+    Recorder recorder(bus, writer, rc);
+    replayer.schedule_exact(bus);
+    bus.run_until(4 * kNsPerSec);
+  }
+  const auto forces = samples_of(replayed, "external_force");
+  ASSERT_EQ(forces.size(), live_forces.size());
+  // Every field identical except solve_ms, which is the wall time the solve took.
+  const auto decode = [](const Sample& s) {
+    msg::ExternalForce f;
+    EXPECT_TRUE(msgs::deserialize_cdr(message_type<msg::ExternalForce>(), s.data, &f));
+    f.solve_ms(0.0);
+    return f;
+  };
+  for (size_t i = 0; i < forces.size(); ++i) {
+    EXPECT_EQ(forces[i].receive_ns, live_forces[i].receive_ns) << i;
+    EXPECT_TRUE(decode(forces[i]) == decode(live_forces[i])) << "keyframe " << i;
+  }
+  // And they are forces: the payload's -1.65 m/s^2 on z at the end.
+  EXPECT_NEAR(decode(forces.back()).force().z(), -1.65, 0.2);
+}
+
 // A small recording of imu samples at 10 ms made by hand.
 std::string imu_bag(const std::string& name, int n, bool corrupt_third = false) {
   const std::string path = temp_path(name);
@@ -168,7 +232,8 @@ TEST(Replayer, CorruptSamplesAreSkippedAndCountedUnknownTypesRefused) {
   const std::string alien = temp_path("alien.db");
   {
     BagWriter w(alien, {});
-    w.add_topic("thing", "other::Thing", "sensor");
+    const int64_t t = w.add_topic("thing", "other::Thing", "sensor");
+    w.write(t, 1, 1, 0, std::vector<uint8_t>{0, 1, 0, 0});
   }
   BagReader alien_reader(alien);
   try {

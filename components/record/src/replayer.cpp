@@ -20,8 +20,10 @@ std::string ReplayOptions::validate() const {
 Replayer::Replayer(Bus& bus, const BagReader& reader, const ReplayOptions& options)
     : bus_(bus), reader_(reader), options_(options) {
   if (const std::string e = options_.validate(); !e.empty()) throw std::invalid_argument("replay: " + e);
-  for (const BagTopic& t : reader_.topics()) {
-    if (!topic_selected(t.name, options_.include, options_.exclude)) continue;
+  // Topics with no samples in the file are not advertised (so a lockstep run can record
+  // the components' outputs on them).
+  for (const BagTopic& t : reader_.info().topics) {
+    if (t.message_count == 0 || !topic_selected(t.name, options_.include, options_.exclude)) continue;
     const MessageType* type = msgs::find_message_type(t.type_name);
     if (!type)
       throw BagError(reader_.path() + ": topic '" + t.name + "' has type '" + t.type_name +
@@ -32,7 +34,7 @@ Replayer::Replayer(Bus& bus, const BagReader& reader, const ReplayOptions& optio
     s.pub = bus_.advertise_untyped(TopicSpec{bus_.resolve(name), type, qos_from_name(t.qos).value_or(type->default_qos)});
     streams_.emplace(t.id, std::move(s));
   }
-  if (streams_.empty()) throw BagError(reader_.path() + ": no recorded topic matches the selection");
+  if (streams_.empty()) throw BagError(reader_.path() + ": no recorded topic with samples matches the selection");
   bag_origin_ = reader_.start_ns() + from_sec(options_.offset_s);
   bus_origin_ = bus_.now();
   open_cursor();

@@ -55,7 +55,7 @@ class Replayer {
   void run_on_timer(TimeNs period);
   void schedule_exact(LockstepBus& bus);
 
-  // Published topic names (after remapping), relative.
+  // Published topic names (after remapping), relative: the selected topics that have samples.
   std::vector<std::string> topics() const;
   uint64_t published() const { return published_; }
   uint64_t decode_errors() const { return decode_errors_; }
