@@ -42,3 +42,16 @@ solver:
   sqp_max_iterations: 50
   sqp_tolerance: 1.0e-7
   usable_violation: 0.2   # m
+component:                # the gust_nmpc process (nmpc_component_config.hpp)
+  control_rate_hz: 20     # one solve per cycle; must equal 1 / model.ts
+  setpoint_rate_hz: 100   # trajectory_setpoint, sampled from the latest prediction
+  odometry_timeout_s: 0.2 # no solve without odometry received within this
+  force_dead_band: 0.5    # m/s^2 per axis: smaller nominal-force components are 0
+  force_bound: 5.0        # m/s^2 per axis clamp of the nominal force
+  force_timeout_s: 1.0    # an external_force older than this is dropped (force 0)
+  replan_reference_distance: 1.0  # m, prediction stage vs its reference sample
+  max_consecutive_failures: 2     # more failed solves in a row -> replan request
+  replan_odometry_distance: 2.0   # m, odometry vs the previous prediction
+  setpoint_lead_s: 0.15   # s: setpoint acceleration/attitude/thrust this far ahead (attitude lag)
+  use_measured_attitude: true    # false: stage-0 roll/pitch = the commanded ones
+  cycle_budget_ms: 25.0   # a slower cycle is reported DEGRADED

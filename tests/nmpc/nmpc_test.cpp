@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "gust/core/config.hpp"
+#include "gust/nmpc/nmpc_component_config.hpp"
 #include "gust/nmpc/nmpc_solver.hpp"
 
 namespace gust::nmpc {
@@ -33,12 +34,54 @@ TEST(NmpcConfig, DefaultsAreReferenceValuesAndShippedFileLoads) {
   EXPECT_DOUBLE_EQ(c.near_goal.terminal_position, 15.0);
   EXPECT_DOUBLE_EQ(c.frs.disturbance_bound, 0.5);
   EXPECT_EQ(c.frs.propagation, FrsPropagation::kExact);
+  // The shipped file: the algorithm sections plus the gust_nmpc `component` section.
   auto root = ConfigNode::load_file(std::string(GUST_SOURCE_DIR) + "/config/nmpc.yaml");
-  const NmpcConfig f = NmpcConfig::load(root);
+  const NmpcComponentConfig fc = NmpcComponentConfig::load(root);
   root.finish();
+  const NmpcConfig& f = fc.nmpc;
   EXPECT_DOUBLE_EQ(f.weights.rate[2], 80.0);
   EXPECT_DOUBLE_EQ(f.max_tilt, c.max_tilt);
   EXPECT_EQ(f.frs.lqr_state_weight, c.frs.lqr_state_weight);
+  const NmpcComponentConfig d;
+  EXPECT_EQ(d.validate(), "");
+  EXPECT_DOUBLE_EQ(fc.control_rate_hz, d.control_rate_hz);
+  EXPECT_DOUBLE_EQ(fc.setpoint_rate_hz, 100.0);
+  EXPECT_DOUBLE_EQ(fc.force_dead_band, 0.5);
+  EXPECT_DOUBLE_EQ(fc.replan_reference_distance, 1.0);
+  EXPECT_EQ(fc.max_consecutive_failures, 2);
+  EXPECT_DOUBLE_EQ(fc.replan_odometry_distance, 2.0);
+  EXPECT_DOUBLE_EQ(fc.cycle_budget_ms, d.cycle_budget_ms);
+}
+
+std::string component_load_error(const std::string& yaml) {
+  try {
+    auto root = ConfigNode::load_string(yaml, "nmpc.yaml");
+    NmpcComponentConfig::load(root);
+    root.finish();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(NmpcComponentConfig, ErrorsNameTheKey) {
+  EXPECT_EQ(component_load_error("component: {setpoint_rate_hz: 50}"), "");
+  const std::string rate = component_load_error("component: {control_rate_hz: 10}");
+  EXPECT_NE(rate.find("component.control_rate_hz"), std::string::npos) << rate;
+  EXPECT_NE(rate.find("must equal 1 / model.ts = 20 Hz"), std::string::npos) << rate;
+  EXPECT_EQ(component_load_error("model: {ts: 0.1}\ncomponent: {control_rate_hz: 10}"), "");
+  const std::string sp = component_load_error("component: {setpoint_rate_hz: 10}");
+  EXPECT_NE(sp.find("component.setpoint_rate_hz"), std::string::npos) << sp;
+  EXPECT_NE(component_load_error("component: {force_bound: 0}").find("component.force_bound"), std::string::npos);
+  EXPECT_NE(component_load_error("component: {force_dead_band: -1}").find("component.force_dead_band"),
+            std::string::npos);
+  const std::string typo = component_load_error("component: {odometry_timeout: 1}");
+  EXPECT_NE(typo.find("odometry_timeout"), std::string::npos) << typo;
+  EXPECT_NE(typo.find("unknown key"), std::string::npos) << typo;
+  EXPECT_NE(component_load_error("weights: {rate: -1}").find("weights.rate"), std::string::npos);
+  NmpcComponentConfig bad;
+  bad.max_consecutive_failures = -1;
+  EXPECT_NE(bad.validate().find("component.max_consecutive_failures = -1"), std::string::npos) << bad.validate();
 }
 
 TEST(NmpcConfig, ErrorsNameTheField) {

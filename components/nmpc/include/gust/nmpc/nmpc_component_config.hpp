@@ -1,0 +1,60 @@
+// Configuration of the gust_nmpc process (NmpcComponent): the algorithm sections of
+// config/nmpc.yaml (NmpcConfig) plus the section `component` read here. Plain struct, no
+// DDS, so the shipped file is tested with the algorithm library.
+#pragma once
+
+#include <string>
+
+#include "gust/nmpc/nmpc_config.hpp"
+
+namespace gust {
+class ConfigNode;
+}
+
+namespace gust::nmpc {
+
+struct NmpcComponentConfig {
+  NmpcConfig nmpc;  // top-level sections model, weights, near_goal, bounds, penalty, frs, solver
+
+  // Section `component`:
+  // Control cycle (one solve_rti). The warm start shifts the last solution by one stage,
+  // so it must equal 1 / model.ts.
+  double control_rate_hz = 20.0;  // `control_rate_hz`
+  double setpoint_rate_hz = 100.0;  // `setpoint_rate_hz`, in [control_rate_hz, 1000]
+  // No solve without an odometry sample received within this (receive time, bus clock).
+  double odometry_timeout_s = 0.2;  // `odometry_timeout_s`, in [0.01, 5]
+  // Nominal force: per axis, |f_i| <= dead band is taken as 0 (estimator noise is not a
+  // force); each axis is clamped to +-force_bound (the thrust range must stay able to
+  // hover against it); an estimate older than force_timeout_s (receive time) is dropped.
+  double force_dead_band = 0.5;   // `force_dead_band`, m/s^2, in [0, 5]
+  double force_bound = 5.0;       // `force_bound`, m/s^2, in (0, 15]
+  double force_timeout_s = 1.0;   // `force_timeout_s`, in [0.05, 10]
+  // Replan request (REFERENCE.md §Replanning): a prediction stage farther than this from
+  // its reference sample, more than max_consecutive_failures failed solves in a row, or
+  // odometry farther than replan_odometry_distance from the previous prediction at now.
+  double replan_reference_distance = 1.0;  // `replan_reference_distance`, m, in (0, 100]
+  int max_consecutive_failures = 2;        // `max_consecutive_failures`, in [0, 100]
+  double replan_odometry_distance = 2.0;   // `replan_odometry_distance`, m, in (0, 100]
+  // Roll and pitch of stage 0. true (default): measured, like p, v and yaw. false: the
+  // previous prediction's angles at t0 (the commanded thrust direction), for a vehicle
+  // whose controller does not reach the commanded attitude at all (an attitude estimate
+  // that is not trusted). Without setpoint_lead_s either choice oscillates with the sim's
+  // autopilot: it reaches the commanded thrust direction ~0.1 s late, so measured angles
+  // lag the plan and commanded ones integrate the velocity error. Measured angles are
+  // used whenever there is no recent prediction.
+  bool use_measured_attitude = true;  // `use_measured_attitude`
+  // The setpoint's acceleration, attitude, body rates and thrust are taken this far ahead
+  // of its position and velocity in the prediction: the tracking controller's attitude
+  // response time (the sim's autopilot: k_attitude 8 1/s -> 0.125 s), so the commanded
+  // thrust direction is reached when the plan needs it.
+  double setpoint_lead_s = 0.15;  // `setpoint_lead_s`, in [0, 0.5]
+  // A cycle (FRS + RTI, wall time) slower than this is reported DEGRADED.
+  double cycle_budget_ms = 25.0;  // `cycle_budget_ms`, in (0, 1000]
+
+  // Empty when valid, else "key = value: must be rule" (nmpc.validate() included).
+  std::string validate() const;
+  // Reads the whole file; does not call finish(). Throws ConfigError naming the key.
+  static NmpcComponentConfig load(const ConfigNode& root);
+};
+
+}  // namespace gust::nmpc

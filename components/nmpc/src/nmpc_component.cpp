@@ -1,0 +1,485 @@
+#include "gust/nmpc/nmpc_component.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <vector>
+
+#include "gust/core/math.hpp"
+
+namespace gust::nmpc {
+
+namespace {
+
+bool finite(const msg::Vector3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+
+bool usable_status(msg::EstimateStatus s) { return s == msg::ESTIMATE_OK || s == msg::ESTIMATE_DEGRADED; }
+
+std::string fmt(const char* f, double a, double b = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), f, a, b);
+  return buf;
+}
+
+const NmpcComponentConfig& checked(const NmpcComponentConfig& c) {
+  if (const std::string bad = c.validate(); !bad.empty()) throw std::invalid_argument("NmpcComponentConfig: " + bad);
+  return c;
+}
+
+// Euler-angle rates [roll, pitch, yaw]' -> body angular velocity, R = Rz Ry Rx.
+Eigen::Vector3d body_rates(const Eigen::Vector3d& euler, const Eigen::Vector3d& rates) {
+  const double sr = std::sin(euler.x()), cr = std::cos(euler.x());
+  const double sp = std::sin(euler.y()), cp = std::cos(euler.y());
+  return {rates.x() - sp * rates.z(), cr * rates.y() + sr * cp * rates.z(), -sr * rates.y() + cr * cp * rates.z()};
+}
+
+}  // namespace
+
+// A validated reference path; yaw unwrapped along the samples.
+struct NmpcComponent::Path {
+  uint32_t id = 0;
+  bool reaches_goal = false;
+  std::vector<TimeNs> t;
+  std::vector<Eigen::Vector3d> p, v;
+  std::vector<double> yaw;
+
+  // Index i with t[i] <= time < t[i+1] (clamped to [0, n-2]); n >= 2.
+  size_t segment(TimeNs time) const {
+    const auto it = std::upper_bound(t.begin(), t.end(), time);
+    const size_t i = it == t.begin() ? 0 : static_cast<size_t>(it - t.begin()) - 1;
+    return std::min(i, t.size() - 2);
+  }
+  ReferenceStage at(TimeNs time) const {
+    ReferenceStage r;
+    if (t.size() == 1 || time <= t.front()) {
+      r.position = p.front();
+      r.velocity = t.size() == 1 ? Eigen::Vector3d::Zero() : v.front();
+      r.yaw = yaw.front();
+    } else if (time >= t.back()) {  // after the end: at rest at the end
+      r.position = p.back();
+      r.velocity = Eigen::Vector3d::Zero();
+      r.yaw = yaw.back();
+    } else {
+      const size_t i = segment(time);
+      const double w = static_cast<double>(time - t[i]) / static_cast<double>(t[i + 1] - t[i]);
+      r.position = (1.0 - w) * p[i] + w * p[i + 1];
+      r.velocity = (1.0 - w) * v[i] + w * v[i + 1];
+      r.yaw = (1.0 - w) * yaw[i] + w * yaw[i + 1];
+    }
+    return r;
+  }
+  size_t nearest(TimeNs time) const {
+    if (t.size() == 1 || time <= t.front()) return 0;
+    if (time >= t.back()) return t.size() - 1;
+    const size_t i = segment(time);
+    return time - t[i] <= t[i + 1] - time ? i : i + 1;
+  }
+};
+
+struct NmpcComponent::CorridorData {
+  uint32_t path_id = 0;
+  uint32_t revision = 0;
+  std::vector<StagePolytope> polytopes;
+  std::vector<uint32_t> sample_polytope;
+};
+
+NmpcComponent::NmpcComponent(Bus& bus, const NmpcComponentConfig& config)
+    : bus_(bus), config_(checked(config)), solver_(config_.nmpc) {
+  setpoint_pub_ = bus_.advertise<msg::TrajectorySetpoint>("trajectory_setpoint");
+  prediction_pub_ = bus_.advertise<msg::NmpcPrediction>("nmpc_prediction");
+  status_pub_ = bus_.advertise<msg::NmpcStatus>("nmpc_status");
+  bus_.subscribe<msg::Odometry>("odometry", [this](const msg::Odometry& m) { on_odometry(m); });
+  bus_.subscribe<msg::ExternalForce>("external_force", [this](const msg::ExternalForce& m) { on_force(m); });
+  bus_.subscribe<msg::ReferencePath>("reference_path", [this](const msg::ReferencePath& m) { on_path(m); });
+  bus_.subscribe<msg::Corridor>("corridor", [this](const msg::Corridor& m) { on_corridor(m); });
+  bus_.timer(from_hz(config_.control_rate_hz), [this] { on_cycle(); });
+  bus_.timer(from_hz(config_.setpoint_rate_hz), [this] { on_setpoint_tick(); });
+}
+
+NmpcComponent::~NmpcComponent() = default;
+
+void NmpcComponent::warn(const std::string& what) {
+  if (!warn_limiter_.allow(bus_.now())) return;
+  if (warn_limiter_.suppressed() > 0)
+    spdlog::warn("nmpc: {} ({} more warnings suppressed)", what, warn_limiter_.suppressed());
+  else
+    spdlog::warn("nmpc: {}", what);
+}
+
+// ---- inputs -------------------------------------------------------------------------
+
+void NmpcComponent::on_odometry(const msg::Odometry& m) {
+  const auto& q = m.orientation();
+  const bool q_finite = std::isfinite(q.w()) && std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z());
+  const Eigen::Quaterniond qe = msgs::to_eigen(q);
+  if (!finite(m.position()) || !finite(m.velocity()) || !q_finite || std::abs(qe.norm() - 1.0) > 0.1) {
+    ++counters_.rejected_odometry;
+    warn("rejected odometry: non-finite fields or a non-unit orientation quaternion");
+    return;
+  }
+  if (!usable_status(m.status())) {
+    ++counters_.unusable_odometry;
+    return;
+  }
+  const Eigen::Vector3d euler = quaternion_to_euler(qe);
+  odometry_.segment<3>(kPos) = msgs::to_eigen(m.position());
+  odometry_.segment<3>(kVel) = msgs::to_eigen(m.velocity());
+  odometry_[kRoll] = euler.x();
+  odometry_[kPitch] = euler.y();
+  // Continuous yaw: the warm start and the yaw references follow it across +-pi.
+  odometry_[kYaw] = have_yaw_ ? odometry_[kYaw] + wrap_angle(euler.z() - odometry_[kYaw]) : euler.z();
+  have_yaw_ = true;
+  have_odometry_ = true;
+  odometry_received_ = bus_.now();
+  odometry_stamp_ = m.header().stamp_ns();
+}
+
+void NmpcComponent::on_force(const msg::ExternalForce& m) {
+  if (!finite(m.force())) {
+    ++counters_.rejected_forces;
+    warn("rejected external_force with a non-finite force");
+    return;
+  }
+  if (!m.valid() || !usable_status(m.status())) {
+    ++counters_.unusable_forces;
+    return;
+  }
+  Eigen::Vector3d f = msgs::to_eigen(m.force());
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(f[i]) <= config_.force_dead_band) f[i] = 0.0;
+    f[i] = std::clamp(f[i], -config_.force_bound, config_.force_bound);
+  }
+  force_ = f;
+  have_force_ = true;
+  force_received_ = bus_.now();
+}
+
+void NmpcComponent::on_path(const msg::ReferencePath& m) {
+  const auto& s = m.samples();
+  const char* problem = nullptr;
+  if (s.empty()) problem = "no samples";
+  for (size_t i = 0; !problem && i < s.size(); ++i) {
+    if (!finite(s[i].position()) || !finite(s[i].velocity()) || !std::isfinite(s[i].yaw()))
+      problem = "non-finite sample";
+    else if (i > 0 && s[i].t_ns() <= s[i - 1].t_ns())
+      problem = "sample times not strictly increasing";
+  }
+  if (problem) {
+    ++counters_.rejected_paths;
+    warn("rejected reference_path " + std::to_string(m.path_id()) + ": " + problem + " (keeping the previous one)");
+    return;
+  }
+  auto path = std::make_unique<Path>();
+  path->id = m.path_id();
+  path->reaches_goal = m.reaches_goal();
+  path->t.reserve(s.size());
+  for (size_t i = 0; i < s.size(); ++i) {
+    path->t.push_back(s[i].t_ns());
+    path->p.push_back(msgs::to_eigen(s[i].position()));
+    path->v.push_back(msgs::to_eigen(s[i].velocity()));
+    path->yaw.push_back(i == 0 ? s[i].yaw() : path->yaw.back() + wrap_angle(s[i].yaw() - path->yaw.back()));
+  }
+  path_ = std::move(path);
+  holding_ = false;
+}
+
+void NmpcComponent::on_corridor(const msg::Corridor& m) {
+  auto c = std::make_unique<CorridorData>();
+  c->path_id = m.path_id();
+  c->revision = m.revision();
+  std::string problem;
+  c->polytopes.resize(m.polytopes().size());
+  for (size_t i = 0; problem.empty() && i < m.polytopes().size(); ++i) {
+    const auto& hs = m.polytopes()[i].halfspaces();
+    if (hs.size() > static_cast<size_t>(kMaxHalfspaces)) {
+      problem = "polytope " + std::to_string(i) + " has " + std::to_string(hs.size()) + " halfspaces (at most " +
+                std::to_string(kMaxHalfspaces) + ")";
+      break;
+    }
+    StagePolytope& out = c->polytopes[i];
+    out.count = static_cast<int>(hs.size());
+    for (size_t j = 0; j < hs.size(); ++j) {
+      const Eigen::Vector3d a = msgs::to_eigen(hs[j].normal());
+      if (!a.allFinite() || !std::isfinite(hs[j].offset()) || a.norm() < 1e-9) {
+        problem = "polytope " + std::to_string(i) + " has a non-finite or zero halfspace";
+        break;
+      }
+      out.halfspaces[j].normal = a;
+      out.halfspaces[j].offset = hs[j].offset();
+    }
+  }
+  for (uint32_t idx : m.sample_polytope())
+    if (problem.empty() && idx >= m.polytopes().size()) problem = "sample_polytope index out of range";
+  if (!problem.empty()) {
+    ++counters_.rejected_corridors;
+    warn("rejected corridor for path " + std::to_string(m.path_id()) + ": " + problem);
+    return;
+  }
+  c->sample_polytope.assign(m.sample_polytope().begin(), m.sample_polytope().end());
+  corridor_ = std::move(c);
+}
+
+Eigen::Vector3d NmpcComponent::nominal_force(TimeNs now) const {
+  if (!have_force_ || now - force_received_ > from_sec(config_.force_timeout_s)) return Eigen::Vector3d::Zero();
+  return force_;
+}
+
+// ---- control cycle ------------------------------------------------------------------
+
+void NmpcComponent::build_reference(TimeNs t0) {
+  const TimeNs ts = from_sec(config_.nmpc.model.ts);
+  const CorridorData* corridor = nullptr;
+  if (path_ && corridor_ && corridor_->path_id == path_->id) {
+    if (corridor_->sample_polytope.size() == path_->t.size()) {
+      corridor = corridor_.get();
+    } else if (mismatch_warned_path_ != corridor_->path_id || mismatch_warned_revision_ != corridor_->revision) {
+      mismatch_warned_path_ = corridor_->path_id;
+      mismatch_warned_revision_ = corridor_->revision;
+      ++counters_.mismatched_corridors;
+      warn("corridor for path " + std::to_string(path_->id) + " has " +
+           std::to_string(corridor_->sample_polytope.size()) + " sample polytopes for " +
+           std::to_string(path_->t.size()) + " samples: not used");
+    }
+  }
+  for (int k = 0; k <= kN; ++k) {
+    const TimeNs tk = t0 + k * ts;
+    stage_polytope_[k] = 0;
+    problem_.corridor[k].count = 0;
+    if (!path_) {
+      problem_.reference[k].position = hold_position_;
+      problem_.reference[k].velocity.setZero();
+      problem_.reference[k].yaw = hold_yaw_;
+      continue;
+    }
+    problem_.reference[k] = path_->at(tk);
+    if (corridor) {
+      const uint32_t idx = corridor->sample_polytope[path_->nearest(tk)];
+      stage_polytope_[k] = idx;
+      problem_.corridor[k] = corridor->polytopes[idx];
+    }
+  }
+  problem_.path_end_in_horizon = !path_ || (path_->reaches_goal && path_->t.back() <= t0 + kN * ts);
+}
+
+bool NmpcComponent::prediction_position(TimeNs t, Eigen::Vector3d* p) const {
+  if (!have_prediction_) return false;
+  const double tau = std::clamp(to_sec(t - prediction_t0_) / config_.nmpc.model.ts, 0.0, static_cast<double>(kN));
+  const int k = std::min(static_cast<int>(tau), kN - 1);
+  const double w = tau - k;
+  *p = (1.0 - w) * prediction_.x[k].segment<3>(kPos) + w * prediction_.x[k + 1].segment<3>(kPos);
+  return true;
+}
+
+void NmpcComponent::on_cycle() {
+  const TimeNs now = bus_.now();
+  const TimeNs period = from_hz(config_.control_rate_hz);
+  const TimeNs timeout = from_sec(config_.odometry_timeout_s);
+  if (!have_odometry_ || now - odometry_received_ > timeout) {
+    ++counters_.skipped_cycles;
+    if (have_odometry_) warn("no fresh odometry: not solving");
+    publish_status(now, msg::NMPC_FAILED, "no fresh odometry", false, 0.0);
+    return;
+  }
+  const TimeNs t0 = std::clamp(odometry_stamp_, now - timeout, now);
+  const Eigen::Vector3d p_meas = odometry_.segment<3>(kPos);
+
+  // Odometry against where the last prediction said the vehicle would be now.
+  double odometry_deviation = 0.0;
+  Eigen::Vector3d p_pred;
+  if (prediction_position(t0, &p_pred)) odometry_deviation = (p_meas - p_pred).norm();
+
+  // A gap of more than one cycle: the one-stage shift of the warm start no longer fits.
+  if (solved_before_ && now - last_solve_ > period + period / 2) solver_.reset();
+  const bool fresh_warm_start = solved_before_ && now - last_solve_ <= period + period / 2;
+
+  if (!path_ && !holding_) {
+    holding_ = true;
+    hold_position_ = p_meas;
+    hold_yaw_ = wrap_angle(odometry_[kYaw]);
+    spdlog::info("nmpc: no reference path, holding at ({:.2f}, {:.2f}, {:.2f})", hold_position_.x(),
+                 hold_position_.y(), hold_position_.z());
+  }
+  problem_.x0 = odometry_;
+  if (fresh_warm_start && have_prediction_ && !config_.use_measured_attitude) {
+    // The commanded roll / pitch at t0: constant rates over a stage.
+    const double tau = std::clamp(to_sec(t0 - prediction_t0_), 0.0, kN * config_.nmpc.model.ts);
+    const int k = std::min(static_cast<int>(tau / config_.nmpc.model.ts), kN - 1);
+    const double s = tau - k * config_.nmpc.model.ts;
+    problem_.x0[kRoll] = prediction_.x[k][kRoll] + prediction_.u[k][0] * s;
+    problem_.x0[kPitch] = prediction_.x[k][kPitch] + prediction_.u[k][1] * s;
+  }
+  problem_.last_input = fresh_warm_start && have_prediction_ ? prediction_.u[0] : Input::Zero();
+  problem_.nominal_force = nominal_force(now);
+  build_reference(t0);
+
+  summary_ = solver_.solve_rti(problem_, &prediction_);
+  last_solve_ = now;
+  solved_before_ = true;
+  ++counters_.solves;
+  const bool failed = summary_.termination != NmpcTermination::kRtiStep;
+  if (summary_.termination != NmpcTermination::kInvalidInput) {
+    // A failed QP leaves the shifted previous solution: still the best plan there is.
+    have_prediction_ = true;
+    prediction_t0_ = t0;
+    prediction_force_ = problem_.nominal_force;
+  }
+  if (failed) {
+    ++counters_.failed_solves;
+    ++consecutive_failures_;
+    warn(std::string("solve failed: ") + summary_.message);
+  } else {
+    consecutive_failures_ = 0;
+  }
+
+  msg::NmpcHealth health = path_ ? msg::NMPC_OK : msg::NMPC_IDLE;
+  std::string reason = path_ ? "tracking path " + std::to_string(path_->id) : "no reference path: holding position";
+  if (failed) {
+    health = msg::NMPC_FAILED;
+    reason = std::string(to_string(summary_.termination)) + ": " + summary_.message;
+  } else if (!summary_.usable) {
+    health = msg::NMPC_DEGRADED;
+    reason = fmt("corridor violation %.3f m > %.3f m", summary_.max_violation, config_.nmpc.usable_violation);
+  } else if (summary_.total_ms > config_.cycle_budget_ms) {
+    health = msg::NMPC_DEGRADED;
+    reason = fmt("cycle took %.1f ms > %.1f ms budget", summary_.total_ms, config_.cycle_budget_ms);
+  }
+
+  bool replan = false;
+  if (path_) {
+    double worst = 0.0;
+    int worst_k = 0;
+    if (have_prediction_)
+      for (int k = 0; k <= kN; ++k) {
+        const double d = (prediction_.x[k].segment<3>(kPos) - problem_.reference[k].position).norm();
+        if (d > worst) worst = d, worst_k = k;
+      }
+    if (consecutive_failures_ > config_.max_consecutive_failures) {
+      replan = true;
+      reason = std::to_string(consecutive_failures_) + " consecutive solver failures (" + reason + ")";
+    } else if (odometry_deviation > config_.replan_odometry_distance) {
+      replan = true;
+      reason = fmt("odometry %.2f m from the prediction (> %.2f m)", odometry_deviation,
+                   config_.replan_odometry_distance);
+    } else if (worst > config_.replan_reference_distance) {
+      replan = true;
+      reason = fmt("prediction %.2f m from the reference at stage %.0f", worst, worst_k) +
+               fmt(" (> %.2f m)", config_.replan_reference_distance);
+    }
+  }
+  if (replan) ++counters_.replan_requests;
+  const double tracking_error = (problem_.reference[0].position - p_meas).norm();
+  if (summary_.termination != NmpcTermination::kInvalidInput) publish_prediction(t0);
+  publish_status(t0, health, reason, replan, tracking_error);
+}
+
+void NmpcComponent::publish_prediction(TimeNs t0) {
+  const TimeNs ts = from_sec(config_.nmpc.model.ts);
+  msg::NmpcPrediction m;
+  m.header(msgs::make_header(t0, prediction_seq_++, "world"));
+  m.path_id(path_ ? path_->id : 0);
+  m.corridor_revision(corridor_ && path_ && corridor_->path_id == path_->id ? corridor_->revision : 0);
+  m.dt(config_.nmpc.model.ts);
+  m.stages().resize(kN + 1);
+  for (int k = 0; k <= kN; ++k) {
+    msg::NmpcStage& s = m.stages()[static_cast<size_t>(k)];
+    const State& x = prediction_.x[k];
+    const Input& u = prediction_.u[std::min(k, kN - 1)];
+    s.t_ns(t0 + k * ts);
+    s.position(msgs::to_msg(Eigen::Vector3d(x.segment<3>(kPos))));
+    s.velocity(msgs::to_msg(Eigen::Vector3d(x.segment<3>(kVel))));
+    s.euler(msgs::to_msg(Eigen::Vector3d(x[kRoll], x[kPitch], x[kYaw])));
+    s.euler_rate_cmd(msgs::to_msg(Eigen::Vector3d(u.head<3>())));
+    s.thrust_cmd(u[kThrust]);
+    const Mat3& q = prediction_.safe_ellipsoid[k];
+    s.safe_ellipsoid({q(0, 0), q(0, 1), q(0, 2), q(1, 1), q(1, 2), q(2, 2)});
+    s.polytope(stage_polytope_[k]);
+  }
+  prediction_pub_.publish(m);
+}
+
+void NmpcComponent::publish_status(TimeNs t0, msg::NmpcHealth health, const std::string& reason, bool replan,
+                                   double tracking_error) {
+  msg::NmpcStatus m;
+  m.header(msgs::make_header(t0, status_seq_++, "world"));
+  m.health(health);
+  m.path_id(path_ ? path_->id : 0);
+  m.solve_ms(summary_.rti_ms);
+  m.cycle_ms(summary_.total_ms);
+  m.qp_iterations(static_cast<uint32_t>(summary_.qp_iterations));
+  m.sqp_iterations(static_cast<uint32_t>(summary_.sqp_iterations));
+  m.kkt_residual(summary_.kkt_residual);
+  m.max_violation(summary_.max_violation);
+  m.tracking_error(tracking_error);
+  m.consecutive_failures(static_cast<uint32_t>(consecutive_failures_));
+  m.replan_request(replan);
+  m.reason(reason);
+  status_pub_.publish(m);
+}
+
+// ---- setpoints ----------------------------------------------------------------------
+
+State NmpcComponent::sample_prediction(double tau, Input* u) const {
+  const double ts = config_.nmpc.model.ts;
+  tau = std::clamp(tau, 0.0, kN * ts);
+  const int k = std::min(static_cast<int>(tau / ts), kN - 1);
+  const double s = tau - k * ts, w = s / ts;
+  const State& x0 = prediction_.x[k];
+  const State& x1 = prediction_.x[k + 1];
+  *u = prediction_.u[k];
+  // Cubic Hermite on p with the stages' velocities as end slopes; v its derivative.
+  const double w2 = w * w, w3 = w2 * w;
+  const Eigen::Vector3d p0 = x0.segment<3>(kPos), p1 = x1.segment<3>(kPos);
+  const Eigen::Vector3d v0 = x0.segment<3>(kVel), v1 = x1.segment<3>(kVel);
+  State x = x0;
+  x.segment<3>(kPos) =
+      (2 * w3 - 3 * w2 + 1) * p0 + (w3 - 2 * w2 + w) * ts * v0 + (-2 * w3 + 3 * w2) * p1 + (w3 - w2) * ts * v1;
+  x.segment<3>(kVel) =
+      ((6 * w2 - 6 * w) * p0 + (3 * w2 - 4 * w + 1) * ts * v0 + (-6 * w2 + 6 * w) * p1 + (3 * w2 - 2 * w) * ts * v1) /
+      ts;
+  x.segment<3>(kRoll) = x0.segment<3>(kRoll) + u->head<3>() * s;  // constant rates over the stage
+  return x;
+}
+
+void NmpcComponent::on_setpoint_tick() {
+  if (!have_prediction_) return;
+  const TimeNs now = bus_.now();
+  const double horizon = kN * config_.nmpc.model.ts;
+  const double tau = std::max(0.0, to_sec(now - prediction_t0_));
+  msg::TrajectorySetpoint sp;
+  sp.header(msgs::make_header(now, setpoint_seq_++, "world"));
+  if (tau >= horizon) {
+    // Past the prediction (odometry lost): rest at its last stage against the known force.
+    const State& x = prediction_.x[kN];
+    sp.position(msgs::to_msg(Eigen::Vector3d(x.segment<3>(kPos))));
+    sp.velocity(msgs::to_msg(Eigen::Vector3d::Zero()));
+    sp.acceleration(msgs::to_msg(Eigen::Vector3d(-prediction_force_)));
+    sp.yaw(wrap_angle(x[kYaw]));
+    sp.yaw_rate(0.0);
+    sp.attitude_valid(false);
+  } else {
+    Input u;
+    const State x = sample_prediction(tau, &u);
+    // Attitude, thrust and a_cmd `setpoint_lead_s` ahead: the tracking controller reaches
+    // a commanded attitude only after its attitude response time.
+    Input u_lead;
+    const State x_lead = sample_prediction(std::min(tau + config_.setpoint_lead_s, horizon), &u_lead);
+    // a_cmd = T r3 - kd (I - r3 r3^T) v - g e3: the model's dv/dt without the external force.
+    const Eigen::Vector3d a_cmd =
+        dynamics(config_.nmpc.model, x_lead, u_lead, Eigen::Vector3d::Zero()).segment<3>(kVel);
+    const Eigen::Vector3d euler = x_lead.segment<3>(kRoll);
+    sp.position(msgs::to_msg(Eigen::Vector3d(x.segment<3>(kPos))));
+    sp.velocity(msgs::to_msg(Eigen::Vector3d(x.segment<3>(kVel))));
+    sp.acceleration(msgs::to_msg(a_cmd));
+    sp.yaw(wrap_angle(x[kYaw]));
+    sp.yaw_rate(u[2]);
+    sp.attitude(msgs::to_msg(euler_to_quaternion(euler)));
+    sp.body_rates(msgs::to_msg(body_rates(euler, u_lead.head<3>())));
+    sp.thrust(u_lead[kThrust]);
+    sp.attitude_valid(true);
+  }
+  setpoint_pub_.publish(sp);
+  ++counters_.setpoints;
+}
+
+}  // namespace gust::nmpc

@@ -1,0 +1,456 @@
+// NmpcComponent on a LockstepBus, closed loop with the simulator (SimComponent: physics +
+// its tracking autopilot, which takes the NMPC's trajectory_setpoint). A small adapter
+// republishes the sim's ground_truth as odometry (and, where a test says so, its true
+// external force as a perfect external_force estimate). Checks position hold without a
+// reference, following a straight path inside a box corridor, staying inside the corridor
+// in a wind zone, rates, bad input, determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
+
+#include "gust/core/lockstep_bus.hpp"
+#include "gust/nmpc/nmpc_component.hpp"
+#include "gust/sim/sim_component.hpp"
+
+namespace gust::nmpc {
+namespace {
+
+template <class T>
+struct Recorder {
+  std::vector<T> samples;
+  Recorder(Bus& bus, const std::string& topic) {
+    bus.subscribe<T>(topic, [this](const T& m) { samples.push_back(m); });
+  }
+};
+
+Eigen::Vector3d vec(const msg::Vector3& v) { return msgs::to_eigen(v); }
+
+sim::Scenario scenario(const std::string& file) {
+  sim::Scenario s = sim::load_scenario_file(std::string(GUST_SOURCE_DIR) + "/config/scenarios/" + file);
+  s.sensors.depth.enabled = false;  // not needed here; keeps the test fast
+  s.time_limit_s = 1000.0;
+  return s;
+}
+
+// An axis-aligned box as a polytope message.
+msg::Polytope box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  msg::Polytope p;
+  for (int i = 0; i < 3; ++i) {
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    n[i] = 1.0;
+    msg::Halfspace up, down;
+    up.normal(msgs::to_msg(n));
+    up.offset(hi[i]);
+    down.normal(msgs::to_msg(Eigen::Vector3d(-n)));
+    down.offset(-lo[i]);
+    p.halfspaces().push_back(up);
+    p.halfspaces().push_back(down);
+  }
+  return p;
+}
+
+// Straight line from a to b: rest, accelerate at `acc` to `speed`, cruise, brake, rest;
+// sampled every 0.05 s from t_start (bus time).
+msg::ReferencePath straight_path(uint32_t id, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double speed,
+                                 double acc, TimeNs t_start) {
+  const double len = (b - a).norm();
+  const Eigen::Vector3d dir = (b - a) / len;
+  const double t_acc = speed / acc, d_acc = 0.5 * acc * t_acc * t_acc;
+  const double t_cruise = (len - 2 * d_acc) / speed, total = 2 * t_acc + t_cruise;
+  msg::ReferencePath p;
+  p.header(msgs::make_header(t_start, 0, "world"));
+  p.path_id(id);
+  p.goal_id(1);
+  p.reaches_goal(true);
+  p.dt(0.05);
+  const int n = static_cast<int>(std::ceil(total / 0.05));
+  for (int i = 0; i <= n; ++i) {
+    const double t = std::min(i * 0.05, total);
+    double s, v, ac;
+    if (t < t_acc) {
+      s = 0.5 * acc * t * t, v = acc * t, ac = acc;
+    } else if (t < t_acc + t_cruise) {
+      s = d_acc + speed * (t - t_acc), v = speed, ac = 0;
+    } else {
+      const double tb = std::min(t - t_acc - t_cruise, t_acc);
+      s = d_acc + speed * t_cruise + speed * tb - 0.5 * acc * tb * tb, v = speed - acc * tb, ac = -acc;
+    }
+    msg::PathSample smp;
+    smp.t_ns(t_start + from_sec(i * 0.05));
+    smp.position(msgs::to_msg(Eigen::Vector3d(a + s * dir)));
+    smp.velocity(msgs::to_msg(Eigen::Vector3d(v * dir)));
+    smp.acceleration(msgs::to_msg(Eigen::Vector3d(ac * dir)));
+    smp.yaw(0.0);
+    p.samples().push_back(smp);
+  }
+  return p;
+}
+
+// Linear interpolation of a path's position at t (held beyond its ends).
+Eigen::Vector3d path_at(const msg::ReferencePath& p, TimeNs t) {
+  const auto& s = p.samples();
+  if (t <= s.front().t_ns()) return vec(s.front().position());
+  for (size_t i = 1; i < s.size(); ++i)
+    if (t <= s[i].t_ns()) {
+      const double w = static_cast<double>(t - s[i - 1].t_ns()) / static_cast<double>(s[i].t_ns() - s[i - 1].t_ns());
+      return (1 - w) * vec(s[i - 1].position()) + w * vec(s[i].position());
+    }
+  return vec(s.back().position());
+}
+
+msg::Corridor one_box_corridor(const msg::ReferencePath& path, const msg::Polytope& poly) {
+  msg::Corridor c;
+  c.path_id(path.path_id());
+  c.revision(1);
+  c.polytopes().push_back(poly);
+  c.sample_polytope().assign(path.samples().size(), 0);
+  return c;
+}
+
+// Sim + NMPC on one lockstep bus, odometry = ground truth.
+struct Loop {
+  LockstepBus bus;
+  sim::SimComponent sim;
+  NmpcComponent nmpc;
+  Publisher<msg::Odometry> odom_pub;
+  Publisher<msg::ExternalForce> force_pub;
+  Publisher<msg::ReferencePath> path_pub;
+  Publisher<msg::Corridor> corridor_pub;
+  Recorder<msg::TrajectorySetpoint> setpoints{bus, "trajectory_setpoint"};
+  Recorder<msg::NmpcStatus> statuses{bus, "nmpc_status"};
+  Recorder<msg::NmpcPrediction> predictions{bus, "nmpc_prediction"};
+  Recorder<msg::GroundTruth> truth{bus, "ground_truth"};
+  bool forward_force = false;
+  TimeNs last_force = -kNsPerSec;
+
+  explicit Loop(const sim::Scenario& s, const NmpcComponentConfig& config = {})
+      : sim(bus, s, sim::SimComponentConfig{}), nmpc(bus, config) {
+    odom_pub = bus.advertise<msg::Odometry>("odometry");
+    force_pub = bus.advertise<msg::ExternalForce>("external_force");
+    path_pub = bus.advertise<msg::ReferencePath>("reference_path");
+    corridor_pub = bus.advertise<msg::Corridor>("corridor");
+    bus.subscribe<msg::GroundTruth>("ground_truth", [this](const msg::GroundTruth& g) { on_truth(g); });
+  }
+  void on_truth(const msg::GroundTruth& g) {
+    msg::Odometry o;
+    o.header(g.header());
+    o.position(g.position());
+    o.velocity(g.velocity());
+    o.orientation(g.orientation());
+    o.angular_velocity(g.angular_velocity());
+    o.status(msg::ESTIMATE_OK);
+    odom_pub.publish(o);
+    if (forward_force && g.header().stamp_ns() - last_force >= 50 * kNsPerMs) {
+      last_force = g.header().stamp_ns();
+      msg::ExternalForce f;
+      f.header(g.header());
+      f.force(g.external_force());
+      f.status(msg::ESTIMATE_OK);
+      f.valid(true);
+      force_pub.publish(f);
+    }
+  }
+};
+
+double rate_hz(const std::vector<TimeNs>& stamps, TimeNs from, TimeNs to) {
+  size_t n = 0;
+  for (TimeNs t : stamps) n += t >= from && t < to;
+  return static_cast<double>(n) / to_sec(to - from);
+}
+
+template <class T>
+std::vector<TimeNs> stamps_of(const std::vector<T>& v) {
+  std::vector<TimeNs> out;
+  for (const auto& m : v) out.push_back(m.header().stamp_ns());
+  return out;
+}
+
+TEST(NmpcComponent, WithoutAReferenceHoldsPosition) {
+  Loop loop(scenario("hover.yaml"));
+  const Eigen::Vector3d start = loop.sim.simulator().scenario().start_position;
+  loop.bus.run_until(5 * kNsPerSec);
+  double worst = 0;
+  for (const auto& g : loop.truth.samples) worst = std::max(worst, (vec(g.position()) - start).norm());
+  EXPECT_LT(worst, 0.03) << "m from the start";
+  ASSERT_FALSE(loop.statuses.samples.empty());
+  for (const auto& s : loop.statuses.samples) {
+    EXPECT_EQ(s.health(), msg::NMPC_IDLE) << s.reason();
+    EXPECT_FALSE(s.replan_request());
+  }
+  EXPECT_NEAR(rate_hz(stamps_of(loop.setpoints.samples), kNsPerSec, 5 * kNsPerSec), 100.0, 0.5);
+  EXPECT_NEAR(rate_hz(stamps_of(loop.statuses.samples), kNsPerSec, 5 * kNsPerSec), 20.0, 0.5);
+  // At hover the commanded acceleration (gravity excluded) is ~0 and the thrust ~g.
+  const auto& sp = loop.setpoints.samples.back();
+  EXPECT_LT(vec(sp.acceleration()).norm(), 0.05);
+  EXPECT_NEAR(sp.thrust(), 9.81, 0.05);
+  EXPECT_TRUE(sp.attitude_valid());
+  EXPECT_EQ(loop.nmpc.counters().failed_solves, 0u);
+}
+
+TEST(NmpcComponent, FollowsAStraightPathInsideItsCorridor) {
+  Loop loop(scenario("hover.yaml"));
+  const Eigen::Vector3d a(0, 0, 1.2), b(4, 0, 1.2);
+  const msg::ReferencePath path = straight_path(3, a, b, 1.0, 1.0, kNsPerSec);
+  const Eigen::Vector3d lo(-1.0, -0.6, 0.7), hi(5.0, 0.6, 1.8);
+  loop.bus.run_until(kNsPerSec - 100 * kNsPerMs);
+  loop.path_pub.publish(path);
+  loop.corridor_pub.publish(one_box_corridor(path, box(lo, hi)));
+  const TimeNs end = path.samples().back().t_ns();
+  loop.bus.run_until(end + 2 * kNsPerSec);
+
+  double worst_tracking = 0, worst_margin = std::numeric_limits<double>::infinity();
+  for (const auto& g : loop.truth.samples) {
+    const TimeNs t = g.header().stamp_ns();
+    if (t < kNsPerSec) continue;
+    const Eigen::Vector3d p = vec(g.position());
+    worst_tracking = std::max(worst_tracking, (p - path_at(path, t)).norm());
+    worst_margin = std::min({worst_margin, (p - lo).minCoeff(), (hi - p).minCoeff()});
+  }
+  std::printf("straight path: worst tracking error %.3f m, worst box margin %.3f m\n", worst_tracking, worst_margin);
+  EXPECT_LT(worst_tracking, 0.35);
+  EXPECT_GT(worst_margin, 0.22) << "the body radius stays inside the box";
+  EXPECT_LT((vec(loop.truth.samples.back().position()) - b).norm(), 0.05);
+  EXPECT_LT(vec(loop.truth.samples.back().velocity()).norm(), 0.05);
+
+  // Rates and status while tracking.
+  EXPECT_NEAR(rate_hz(stamps_of(loop.setpoints.samples), kNsPerSec, end), 100.0, 0.5);
+  EXPECT_NEAR(rate_hz(stamps_of(loop.statuses.samples), kNsPerSec, end), 20.0, 0.5);
+  int tracked = 0;
+  for (const auto& s : loop.statuses.samples) {
+    if (s.header().stamp_ns() < kNsPerSec) continue;
+    ++tracked;
+    EXPECT_EQ(s.health(), msg::NMPC_OK) << s.reason();
+    EXPECT_EQ(s.path_id(), 3u);
+    EXPECT_GT(s.solve_ms(), 0.0);
+    EXPECT_GE(s.cycle_ms(), s.solve_ms());
+    EXPECT_GE(s.qp_iterations(), 1u);
+    EXPECT_EQ(s.sqp_iterations(), 1u);
+    EXPECT_LT(s.max_violation(), 1e-3);
+    EXPECT_LT(s.tracking_error(), 0.35);
+    EXPECT_FALSE(s.replan_request()) << s.reason();
+  }
+  EXPECT_GT(tracked, 80);
+  // Predictions: N + 1 stages at ts, positive definite safe ellipsoids, polytope 0.
+  const auto& pr = loop.predictions.samples.at(loop.predictions.samples.size() / 2);
+  ASSERT_EQ(pr.stages().size(), static_cast<size_t>(kN + 1));
+  EXPECT_EQ(pr.path_id(), 3u);
+  EXPECT_EQ(pr.corridor_revision(), 1u);
+  EXPECT_DOUBLE_EQ(pr.dt(), 0.05);
+  for (size_t k = 0; k < pr.stages().size(); ++k) {
+    const auto& st = pr.stages()[k];
+    EXPECT_EQ(st.t_ns(), pr.header().stamp_ns() + static_cast<TimeNs>(k) * 50 * kNsPerMs);
+    const auto& q = st.safe_ellipsoid();
+    Eigen::Matrix3d m;
+    m << q[0], q[1], q[2], q[1], q[3], q[4], q[2], q[4], q[5];
+    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues();
+    EXPECT_GE(ev.minCoeff(), 0.13 * 0.13 * 0.9) << "contains the body, stage " << k;
+    EXPECT_EQ(st.polytope(), 0u);
+  }
+  // The ellipsoids grow along the horizon (disturbance accumulates).
+  EXPECT_GT(pr.stages().back().safe_ellipsoid()[3], pr.stages()[1].safe_ellipsoid()[3]);
+}
+
+TEST(NmpcComponent, StaysInsideTheCorridorInAWindZoneWithTheNominalForce) {
+  sim::Scenario s = scenario("wind_corridor.yaml");
+  Loop loop(s);
+  loop.forward_force = true;
+  // Between the walls (inner faces at y = +-1.0 for x in [5.5, 11.5]) the wind pushes +y
+  // at 1 m/s^2; the corridor leaves 0.8 m each side.
+  const Eigen::Vector3d a(0, 0, 1.2), b(12.5, 0, 1.2);
+  const msg::ReferencePath path = straight_path(1, a, b, 1.5, 1.5, 500 * kNsPerMs);
+  const Eigen::Vector3d lo(-1.0, -0.8, 0.6), hi(13.5, 0.8, 2.0);
+  loop.bus.run_until(400 * kNsPerMs);
+  loop.path_pub.publish(path);
+  loop.corridor_pub.publish(one_box_corridor(path, box(lo, hi)));
+  const TimeNs end = path.samples().back().t_ns();
+  loop.bus.run_until(end + kNsPerSec);
+
+  const double body_radius = NmpcComponentConfig{}.nmpc.frs.body_radius;
+  double worst_margin = std::numeric_limits<double>::infinity(), worst_clearance = worst_margin, max_force = 0;
+  for (const auto& g : loop.truth.samples) {
+    const Eigen::Vector3d p = vec(g.position());
+    worst_margin = std::min({worst_margin, (p - lo).minCoeff() - body_radius, (hi - p).minCoeff() - body_radius});
+    worst_clearance = std::min(worst_clearance, g.clearance());
+    max_force = std::max(max_force, vec(g.external_force()).y());
+  }
+  std::printf("wind corridor: worst body margin to the box %.3f m, worst obstacle clearance %.3f m\n", worst_margin,
+              worst_clearance);
+  EXPECT_GT(max_force, 0.99) << "the vehicle flew through the wind zone";
+  EXPECT_GE(worst_margin, 0.0);
+  EXPECT_GT(worst_clearance, 0.3);
+  EXPECT_FALSE(loop.sim.finished()) << "no collision";
+  EXPECT_LT((vec(loop.truth.samples.back().position()) - b).norm(), 0.15);
+  EXPECT_EQ(loop.nmpc.counters().failed_solves, 0u);
+  EXPECT_EQ(loop.nmpc.counters().replan_requests, 0u);
+}
+
+TEST(NmpcComponent, DropsAndCountsBadInputsAndNeverPublishesNonFiniteSetpoints) {
+  LockstepBus bus;
+  NmpcComponent nmpc(bus, NmpcComponentConfig{});
+  Recorder<msg::TrajectorySetpoint> setpoints(bus, "trajectory_setpoint");
+  Recorder<msg::NmpcStatus> statuses(bus, "nmpc_status");
+  auto odom_pub = bus.advertise<msg::Odometry>("odometry");
+  auto force_pub = bus.advertise<msg::ExternalForce>("external_force");
+  auto path_pub = bus.advertise<msg::ReferencePath>("reference_path");
+  auto corridor_pub = bus.advertise<msg::Corridor>("corridor");
+  int tick = 0;
+  bus.timer(10 * kNsPerMs, [&] {
+    msg::Odometry o;
+    o.header(msgs::make_header(bus.now(), 0, "world"));
+    o.position(msgs::to_msg(Eigen::Vector3d(1, 2, 1.5)));
+    o.orientation(msgs::to_msg(Eigen::Quaterniond::Identity()));
+    o.status(msg::ESTIMATE_OK);
+    ++tick;
+    if (tick % 3 == 0) o.position().y(std::nan(""));
+    if (tick % 7 == 0) o.orientation().w(0.2);          // not a rotation
+    if (tick % 11 == 0) o.status(msg::ESTIMATE_INVALID);
+    odom_pub.publish(o);
+  });
+  bus.run_until(kNsPerSec);
+  msg::ExternalForce f;
+  f.force().x(std::numeric_limits<double>::infinity());
+  f.valid(true);
+  f.status(msg::ESTIMATE_OK);
+  force_pub.publish(f);
+  msg::ReferencePath bad_path = straight_path(5, {1, 2, 1.5}, {2, 2, 1.5}, 1.0, 1.0, bus.now());
+  bad_path.samples()[3].position().z(std::nan(""));
+  path_pub.publish(bad_path);
+  msg::ReferencePath back_in_time = straight_path(6, {1, 2, 1.5}, {2, 2, 1.5}, 1.0, 1.0, bus.now());
+  back_in_time.samples()[4].t_ns(back_in_time.samples()[2].t_ns());
+  path_pub.publish(back_in_time);
+  msg::Corridor too_many;
+  too_many.path_id(5);
+  msg::Polytope big;
+  for (int i = 0; i < 40; ++i) big.halfspaces().push_back(box({0, 0, 0}, {1, 1, 1}).halfspaces()[0]);
+  too_many.polytopes().push_back(big);
+  corridor_pub.publish(too_many);
+  msg::Corridor bad_index = one_box_corridor(bad_path, box({0, 0, 0}, {3, 3, 3}));
+  bad_index.sample_polytope()[2] = 4;
+  corridor_pub.publish(bad_index);
+  bus.run_until(2 * kNsPerSec);
+
+  const NmpcCounters& c = nmpc.counters();
+  int nan = 0, non_unit = 0, invalid = 0;
+  for (int t = 1; t <= tick; ++t) {
+    if (t % 3 == 0) ++nan;
+    else if (t % 7 == 0) ++non_unit;
+    else if (t % 11 == 0) ++invalid;
+  }
+  EXPECT_EQ(c.rejected_odometry, static_cast<uint64_t>(nan + non_unit));
+  EXPECT_EQ(c.unusable_odometry, static_cast<uint64_t>(invalid));
+  EXPECT_EQ(c.rejected_forces, 1u);
+  EXPECT_EQ(c.rejected_paths, 2u);
+  EXPECT_EQ(c.rejected_corridors, 2u);
+  EXPECT_EQ(c.failed_solves, 0u);
+  EXPECT_GE(c.solves, 38u);
+  ASSERT_GT(setpoints.samples.size(), 150u);
+  for (const auto& sp : setpoints.samples) {
+    ASSERT_TRUE(vec(sp.position()).allFinite() && vec(sp.velocity()).allFinite() &&
+                vec(sp.acceleration()).allFinite() && std::isfinite(sp.yaw()));
+    EXPECT_LT((vec(sp.position()) - Eigen::Vector3d(1, 2, 1.5)).norm(), 1e-3);
+  }
+  for (const auto& s : statuses.samples) EXPECT_EQ(s.health(), msg::NMPC_IDLE) << s.reason();
+}
+
+TEST(NmpcComponent, LostOdometryIsReportedAndTheSetpointHoldsTheLastPrediction) {
+  LockstepBus bus;
+  NmpcComponent nmpc(bus, NmpcComponentConfig{});
+  Recorder<msg::TrajectorySetpoint> setpoints(bus, "trajectory_setpoint");
+  Recorder<msg::NmpcStatus> statuses(bus, "nmpc_status");
+  auto odom_pub = bus.advertise<msg::Odometry>("odometry");
+  bool alive = true;
+  bus.timer(10 * kNsPerMs, [&] {
+    if (!alive) return;
+    msg::Odometry o;
+    o.header(msgs::make_header(bus.now(), 0, "world"));
+    o.position(msgs::to_msg(Eigen::Vector3d(0, 0, 1)));
+    o.orientation(msgs::to_msg(Eigen::Quaterniond::Identity()));
+    o.status(msg::ESTIMATE_OK);
+    odom_pub.publish(o);
+  });
+  bus.run_until(kNsPerSec);
+  alive = false;
+  const uint64_t solves = nmpc.counters().solves;
+  bus.run_until(3 * kNsPerSec);
+  EXPECT_LE(nmpc.counters().solves, solves + 4) << "no solve beyond the odometry timeout";
+  EXPECT_GE(nmpc.counters().skipped_cycles, 35u);
+  EXPECT_EQ(statuses.samples.back().health(), msg::NMPC_FAILED);
+  EXPECT_EQ(statuses.samples.back().reason(), "no fresh odometry");
+  const auto& sp = setpoints.samples.back();
+  EXPECT_LT((vec(sp.position()) - Eigen::Vector3d(0, 0, 1)).norm(), 1e-3);
+  EXPECT_EQ(vec(sp.velocity()).norm(), 0.0);
+  EXPECT_FALSE(sp.attitude_valid());
+}
+
+TEST(NmpcComponent, ReplanRequestWhenTheReferenceIsOutOfReach) {
+  // A reference 3 m away that starts now: the prediction cannot get within 1 m of it.
+  LockstepBus bus;
+  NmpcComponent nmpc(bus, NmpcComponentConfig{});
+  Recorder<msg::NmpcStatus> statuses(bus, "nmpc_status");
+  auto odom_pub = bus.advertise<msg::Odometry>("odometry");
+  auto path_pub = bus.advertise<msg::ReferencePath>("reference_path");
+  bus.timer(10 * kNsPerMs, [&] {
+    msg::Odometry o;
+    o.header(msgs::make_header(bus.now(), 0, "world"));
+    o.position(msgs::to_msg(Eigen::Vector3d(0, 0, 1)));
+    o.orientation(msgs::to_msg(Eigen::Quaterniond::Identity()));
+    o.status(msg::ESTIMATE_OK);
+    odom_pub.publish(o);
+  });
+  bus.run_until(200 * kNsPerMs);
+  const msg::ReferencePath path = straight_path(9, {3, 0, 1}, {5, 0, 1}, 1.0, 1.0, bus.now());
+  path_pub.publish(path);
+  bus.run_until(400 * kNsPerMs);
+  ASSERT_FALSE(statuses.samples.empty());
+  const auto& s = statuses.samples.back();
+  const Eigen::Vector3d ref = path_at(path, s.header().stamp_ns());
+  EXPECT_EQ(s.path_id(), 9u);
+  EXPECT_TRUE(s.replan_request());
+  EXPECT_NE(s.reason().find("from the reference at stage"), std::string::npos) << s.reason();
+  EXPECT_NEAR(s.tracking_error(), (ref - Eigen::Vector3d(0, 0, 1)).norm(), 1e-9);
+  EXPECT_GT(s.tracking_error(), 3.0);
+  EXPECT_GE(nmpc.counters().replan_requests, 1u);
+}
+
+std::vector<double> setpoint_trace() {
+  Loop loop(scenario("hover.yaml"));
+  const msg::ReferencePath path = straight_path(2, {0, 0, 1.2}, {1.5, 0.5, 1.4}, 1.0, 1.0, 300 * kNsPerMs);
+  loop.bus.run_until(200 * kNsPerMs);
+  loop.path_pub.publish(path);
+  loop.corridor_pub.publish(one_box_corridor(path, box({-1, -1, 0.5}, {3, 1.5, 2})));
+  loop.bus.run_until(2500 * kNsPerMs);
+  std::vector<double> trace;
+  for (const auto& sp : loop.setpoints.samples) {
+    trace.push_back(static_cast<double>(sp.header().stamp_ns()));
+    for (const auto& v : {sp.position(), sp.velocity(), sp.acceleration()})
+      for (double x : {v.x(), v.y(), v.z()}) trace.push_back(x);
+    trace.push_back(sp.yaw());
+    trace.push_back(sp.thrust());
+  }
+  return trace;
+}
+
+TEST(NmpcComponent, TwoRunsGiveIdenticalSetpoints) {
+  const auto a = setpoint_trace();
+  const auto b = setpoint_trace();
+  ASSERT_GT(a.size(), 200u * 12u);
+  EXPECT_EQ(a, b);
+}
+
+TEST(NmpcComponent, RejectsABadConfigAtConstruction) {
+  LockstepBus bus;
+  NmpcComponentConfig c;
+  c.setpoint_rate_hz = 5;
+  try {
+    NmpcComponent nmpc(bus, c);
+    FAIL() << "constructed with a bad config";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("component.setpoint_rate_hz = 5"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace gust::nmpc
