@@ -8,6 +8,7 @@ require_map: true             # no search before the first occupancy_map
 odometry_timeout_s: 0.5       # s, no planning when odometry is older (receive time)
 hold_deceleration: 1.5        # m/s^2, braking of the HOLD path (fastest axis)
 hold_duration_s: 2.0          # s, at rest at the end of the HOLD path
+use_force_estimate: true      # false: plan with zero force (the force-unaware baseline)
 map_policy:
   unknown_in_window: free     # unknown voxels inside the window (replans cover new obstacles)
   outside_window: occupied    # the search stays inside the map window

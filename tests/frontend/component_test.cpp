@@ -213,6 +213,25 @@ TEST_F(FrontendOnBus, ForceBeyondTheBoundReplansWithThatForce) {
   EXPECT_LT((pos(p.samples().front()) - kStart).norm(), 1e-9);
 }
 
+// The Table II baseline: the front-end plans as if there were no force.
+class ForceUnawareFrontendOnBus : public FrontendOnBus {
+ protected:
+  void SetUp() override {
+    FrontendComponentConfig c;
+    c.use_force_estimate = false;
+    start(c);
+  }
+};
+
+TEST_F(ForceUnawareFrontendOnBus, IgnoresTheEstimate) {
+  to_execute();
+  send_force({0.0, 1.2, 0.0});
+  run(0.2);
+  EXPECT_EQ(paths.size(), 1u);
+  EXPECT_EQ(fe->state(), PlannerState::kExecute);
+  EXPECT_EQ(msgs::to_eigen(paths.back().nominal_force()), Eigen::Vector3d::Zero());
+}
+
 TEST_F(FrontendOnBus, NewObstacleOnThePathReplansAroundIt) {
   to_execute();
   map_pub.publish(one_tree_map());  // the same map again: the path stays free

@@ -88,6 +88,7 @@ FrontendComponentConfig FrontendComponentConfig::load(const ConfigNode& root) {
                                          });
   c.hold_duration_s = root.get<double>("hold_duration_s", c.hold_duration_s, in_range(0.1, 60.0));
   c.map_policy = mapping::OccupancyPolicy::load(root.child("map_policy"));
+  c.use_force_estimate = root.get<bool>("use_force_estimate", c.use_force_estimate);
   return c;
 }
 
@@ -178,6 +179,7 @@ void FrontendComponent::on_odometry(const msg::Odometry& m) {
 }
 
 void FrontendComponent::on_force(const msg::ExternalForce& m) {
+  if (!config_.use_force_estimate) return;
   if (!finite(m.force())) {
     ++counters_.rejected_forces;
     warn("rejected external_force with non-finite force");

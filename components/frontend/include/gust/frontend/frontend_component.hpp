@@ -73,6 +73,9 @@ struct FrontendComponentConfig {
   double hold_deceleration = 1.5;
   double hold_duration_s = 2.0;  // `hold_duration_s`, in [0.1, 60]: rest part of the HOLD path
   mapping::OccupancyPolicy map_policy;  // section `map_policy` (occupancy_view.hpp)
+  // false: external_force is ignored and the search plans with zero nominal force (the
+  // force-unaware baseline of the paper's Table II). `use_force_estimate`.
+  bool use_force_estimate = true;
 
   // Empty when valid, else "field = value: must be rule" (frontend.validate() included).
   std::string validate() const;
