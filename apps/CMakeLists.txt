@@ -55,3 +55,8 @@ if(TARGET gust_nmpc_component)
   gust_app(gust_nmpc gust_nmpc.cpp)
   target_link_libraries(gust_nmpc PRIVATE gust_nmpc_component)
 endif()
+
+if(TARGET gust_closed_loop)
+  gust_app(gust_bench gust_bench.cpp)
+  target_link_libraries(gust_bench PRIVATE gust_closed_loop Threads::Threads)
+endif()

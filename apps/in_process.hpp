@@ -23,6 +23,9 @@
 #ifdef GUST_HAVE_CORRIDOR
 #include "gust/corridor/corridor_component.hpp"
 #endif
+#ifdef GUST_HAVE_NMPC
+#include "gust/nmpc/nmpc_component.hpp"
+#endif
 
 namespace gust::apps {
 
@@ -65,6 +68,9 @@ inline const std::map<std::string, ComponentFactory>& in_process_components() {
 #endif
 #ifdef GUST_HAVE_CORRIDOR
       {"corridor", factory<corridor::CorridorComponent, corridor::CorridorComponentConfig>()},
+#endif
+#ifdef GUST_HAVE_NMPC
+      {"nmpc", factory<nmpc::NmpcComponent, nmpc::NmpcComponentConfig>()},
 #endif
   };
   return registry;

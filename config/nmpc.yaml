@@ -55,3 +55,4 @@ component:                # the gust_nmpc process (nmpc_component_config.hpp)
   setpoint_lead_s: 0.15   # s: setpoint acceleration/attitude/thrust this far ahead (attitude lag)
   use_measured_attitude: true    # false: stage-0 roll/pitch = the commanded ones
   cycle_budget_ms: 25.0   # a slower cycle is reported DEGRADED
+  use_force_estimate: true  # false: ignore external_force (the force-unaware baseline)

@@ -136,6 +136,7 @@ void NmpcComponent::on_odometry(const msg::Odometry& m) {
 }
 
 void NmpcComponent::on_force(const msg::ExternalForce& m) {
+  if (!config_.use_force_estimate) return;
   if (!finite(m.force())) {
     ++counters_.rejected_forces;
     warn("rejected external_force with a non-finite force");

@@ -68,6 +68,7 @@ NmpcComponentConfig NmpcComponentConfig::load(const ConfigNode& root) {
   c.cycle_budget_ms = n.get<double>("cycle_budget_ms", c.cycle_budget_ms, [](const double& v) -> std::string {
     return v > 0.0 && v <= 1000.0 ? "" : "a value in (0, 1000]";
   });
+  c.use_force_estimate = n.get<bool>("use_force_estimate", c.use_force_estimate);
   // Cross-field rules (control rate vs model.ts, setpoint rate vs control rate).
   if (const std::string bad = c.validate(); !bad.empty()) {
     const auto eq = bad.find(" = ");

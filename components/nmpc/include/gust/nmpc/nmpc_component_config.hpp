@@ -50,6 +50,9 @@ struct NmpcComponentConfig {
   double setpoint_lead_s = 0.15;  // `setpoint_lead_s`, in [0, 0.5]
   // A cycle (FRS + RTI, wall time) slower than this is reported DEGRADED.
   double cycle_budget_ms = 25.0;  // `cycle_budget_ms`, in (0, 1000]
+  // false: external_force is ignored (b_ext = 0), the force-unaware baseline of the
+  // paper's Table II. `use_force_estimate`.
+  bool use_force_estimate = true;
 
   // Empty when valid, else "key = value: must be rule" (nmpc.validate() included).
   std::string validate() const;

@@ -1,0 +1,190 @@
+// gust_bench: the closed loop, benchmarked. Runs a grid of scenario x method x force x
+// seed trials, each the whole stack in one process on simulated time (lockstep,
+// deterministic), spread over --jobs threads; prints a table and, as the last stdout
+// line, a JSON array with one row per (method, force).
+//   gust_bench --scenario config/scenarios/wind_corridor.yaml
+//       --methods proposed,unaware,unaware+observer --forces '0,2,0;2,1,0' --seeds 20 --jobs 2
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "gust/closed_loop/trial.hpp"
+#include "gust/core/app.hpp"
+#include "gust/core/log.hpp"
+
+namespace {
+
+using gust::closed_loop::Method;
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, sep))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::optional<Eigen::Vector3d> parse_force(const std::string& text) {
+  const auto parts = split(text, ',');
+  if (parts.size() != 3) return std::nullopt;
+  Eigen::Vector3d f;
+  for (int i = 0; i < 3; ++i) {
+    try {
+      size_t used = 0;
+      f[i] = std::stod(parts[static_cast<size_t>(i)], &used);
+      if (used != parts[static_cast<size_t>(i)].size() || !std::isfinite(f[i])) return std::nullopt;
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
+  return f;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string num(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "null";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+struct Cell {
+  Method method;
+  std::optional<Eigen::Vector3d> force;
+  std::vector<gust::closed_loop::TrialResult> trials;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"gust_bench: closed-loop trials of the whole stack (lockstep), as a table and JSON", "gust_bench"};
+  cli.set_version_flag("--version", std::string("gust_bench ") + gust::version_string());
+  std::string scenario, methods = "proposed", forces, config_dir = "config", log_level = "warn";
+  int seeds = 1, jobs = 2;
+  uint64_t first_seed = 1;
+  cli.add_option("--scenario", scenario, "scenario file (config/scenarios/*.yaml)")->required()->check(CLI::ExistingFile);
+  cli.add_option("--methods", methods, "comma list of proposed, unaware, unaware+observer")->capture_default_str();
+  cli.add_option("--forces", forces, "';'-separated zone forces 'x,y,z' (m/s^2); empty: the scenario's own");
+  std::string zone = "wind";
+  cli.add_option("--zone", zone, "name of the force zone --forces sets")->capture_default_str();
+  cli.add_option("--seeds", seeds, "trials per cell (seeds first_seed..)")->check(CLI::PositiveNumber)->capture_default_str();
+  cli.add_option("--first-seed", first_seed, "first seed")->capture_default_str();
+  cli.add_option("--jobs", jobs, "parallel trials")->check(CLI::Range(1, 64))->capture_default_str();
+  cli.add_option("--config-dir", config_dir, "folder with the component YAML files")->capture_default_str();
+  cli.add_option("--log-level", log_level, "component log level")->capture_default_str();
+  CLI11_PARSE(cli, argc, argv);
+
+  gust::AppOptions opt;
+  opt.log_level = log_level;
+  return gust::run_main("gust_bench", opt, [&]() -> int {
+    std::vector<Cell> cells;
+    std::vector<std::optional<Eigen::Vector3d>> force_list;
+    if (forces.empty()) {
+      force_list.push_back(std::nullopt);
+    } else {
+      for (const auto& f : split(forces, ';')) {
+        const auto v = parse_force(f);
+        if (!v) throw gust::ConfigError("--forces: '" + f + "' is not 'x,y,z' in m/s^2");
+        force_list.push_back(v);
+      }
+    }
+    for (const auto& m : split(methods, ',')) {
+      const auto method = gust::closed_loop::parse_method(m);
+      if (!method) throw gust::ConfigError("--methods: unknown method '" + m + "' (proposed, unaware, unaware+observer)");
+      for (const auto& f : force_list) cells.push_back(Cell{*method, f, {}});
+    }
+    struct Job {
+      size_t cell;
+      uint64_t seed;
+    };
+    std::vector<Job> queue;
+    for (size_t c = 0; c < cells.size(); ++c)
+      for (int s = 0; s < seeds; ++s) queue.push_back({c, first_seed + static_cast<uint64_t>(s)});
+    for (auto& c : cells) c.trials.resize(static_cast<size_t>(seeds));
+
+    std::atomic<size_t> next{0}, done{0};
+    std::mutex mutex;
+    std::string error;
+    const auto worker = [&] {
+      for (size_t i = next++; i < queue.size(); i = next++) {
+        const Job& j = queue[i];
+        gust::closed_loop::TrialSpec spec;
+        spec.scenario_file = scenario;
+        spec.method = cells[j.cell].method;
+        spec.zone_force = cells[j.cell].force;
+        spec.zone_name = zone;
+        spec.seed = j.seed;
+        spec.config_dir = config_dir;
+        try {
+          auto r = gust::closed_loop::run_trial(spec);
+          std::lock_guard<std::mutex> lock(mutex);
+          std::fprintf(stderr, "[%zu/%zu] %s force %s seed %llu: %s (%s), %.1f s flight, %.1f s wall\n", ++done,
+                       queue.size(), to_string(spec.method),
+                       spec.zone_force ? (num(spec.zone_force->x(), 1) + "," + num(spec.zone_force->y(), 1) + "," +
+                                          num(spec.zone_force->z(), 1)).c_str()
+                                       : "scenario",
+                       static_cast<unsigned long long>(j.seed), r.success ? "success" : "FAIL", r.end_reason.c_str(),
+                       r.sim_time_s, r.wall_s);
+          cells[j.cell].trials[j.seed - first_seed] = std::move(r);
+        } catch (const std::exception& e) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (error.empty()) error = e.what();
+          next = queue.size();
+        }
+      }
+    };
+    std::vector<std::thread> threads;
+    for (int t = 0; t < std::min<int>(jobs, static_cast<int>(queue.size())); ++t) threads.emplace_back(worker);
+    for (auto& t : threads) t.join();
+    if (!error.empty()) throw gust::ConfigError(error);
+
+    std::printf("%-18s %-14s %6s %8s %10s %10s %10s %8s %9s\n", "method", "force", "trials", "success", "time s",
+                "cost", "clear m", "replans", "nmpc ms");
+    std::string json = "[";
+    for (const auto& c : cells) {
+      int ok = 0;
+      double time_sum = 0, cost_sum = 0, replans = 0;
+      double clear = std::numeric_limits<double>::infinity();
+      std::vector<double> ms;
+      for (const auto& t : c.trials) {
+        if (t.success) {
+          ++ok;
+          time_sum += t.traj_time_s;
+          cost_sum += t.control_cost;
+        }
+        clear = std::min(clear, t.min_clearance_m);
+        replans += t.replans;
+        ms.insert(ms.end(), t.nmpc_ms.begin(), t.nmpc_ms.end());
+      }
+      const double n = static_cast<double>(c.trials.size());
+      const double rate = ok / n;
+      // Time and cost over the successful trials (as the paper reports them).
+      const double tt = ok ? time_sum / ok : std::nan(""), cost = ok ? cost_sum / ok : std::nan("");
+      const std::string force = c.force ? num(c.force->x(), 2) + "," + num(c.force->y(), 2) + "," + num(c.force->z(), 2)
+                                        : "scenario";
+      std::printf("%-18s %-14s %6zu %8.2f %10s %10s %10s %8.2f %9s\n", to_string(c.method), force.c_str(),
+                  c.trials.size(), rate, num(tt, 2).c_str(), num(cost, 2).c_str(), num(clear, 3).c_str(), replans / n,
+                  num(median(ms), 3).c_str());
+      if (json.size() > 1) json += ",";
+      json += "{\"scenario\":\"" + scenario + "\",\"method\":\"" + to_string(c.method) + "\",\"force\":" +
+              (c.force ? "[" + force + "]" : "null") + ",\"trials\":" + std::to_string(c.trials.size()) +
+              ",\"success_rate\":" + num(rate, 3) + ",\"traj_time_s\":" + num(tt, 3) + ",\"control_cost\":" +
+              num(cost, 3) + ",\"min_clearance_m\":" + num(clear, 3) + ",\"replans_mean\":" + num(replans / n, 2) +
+              ",\"nmpc_ms_median\":" + num(median(ms), 3) + "}";
+    }
+    std::cout << json << "]" << std::endl;
+    return 0;
+  });
+}

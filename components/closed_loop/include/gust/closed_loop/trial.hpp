@@ -1,0 +1,60 @@
+// One closed-loop trial: the whole stack (sim, force estimator, mapping, front-end,
+// corridor, NMPC) as components on one LockstepBus, deterministic for a seed, as fast as
+// the CPU allows. gust_bench runs grids of trials; the closed-loop tests run single ones.
+//
+// Reproducible: every wall-time cap that could change a decision (estimator solve cap,
+// search time budget, NMPC cycle budget) is lifted; iteration / expansion caps bound the
+// work instead. Same spec -> the same flight, on a quiet or a loaded machine.
+//
+// The mission is the scenario's goals, published on `goal` one after another (the first
+// at `first_goal_s`, each next one when the sim reports the previous reached). The trial
+// ends when the sim ends (all goals, collision, landing, time limit).
+//
+// Methods are config presets of the same code (the paper's Table II):
+//   proposed           everything on.
+//   unaware            the estimator still runs (odometry), but front-end and NMPC ignore
+//                      external_force (b_ext = 0) and the NMPC does not grow the body
+//                      ellipsoid by the disturbance's reachable set.
+//   unaware+observer   unaware, plus the autopilot's disturbance-observer feedforward.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gust::closed_loop {
+
+enum class Method { kProposed, kUnaware, kUnawareObserver };
+const char* to_string(Method m);
+// "proposed" | "unaware" | "unaware+observer"; nullopt otherwise.
+std::optional<Method> parse_method(const std::string& name);
+
+struct TrialSpec {
+  std::string scenario_file;                   // config/scenarios/*.yaml
+  Method method = Method::kProposed;
+  std::optional<Eigen::Vector3d> zone_force;   // m/s^2: overrides the force of zone `zone_name`
+  std::string zone_name = "wind";
+  uint64_t seed = 1;                           // scenario seed override (forest, noise)
+  std::string config_dir = "config";           // component YAML files (<name>.yaml)
+  double first_goal_s = 1.0;                   // s, estimator and map settle first
+};
+
+struct TrialResult {
+  bool success = false;            // sim: every goal reached without collision
+  bool collision = false;
+  std::string end_reason;          // sim summary's
+  double traj_time_s = 0.0;        // s, first goal published -> last goal reached (NaN if not)
+  double control_cost = 0.0;       // integral |a_cmd|^2 dt, m^2/s^3 (sim)
+  double min_clearance_m = 0.0;    // body ellipsoid to obstacles, whole run (sim)
+  int replans = 0;                 // planner_status transitions into REPLAN
+  std::vector<double> nmpc_ms;     // nmpc_status.cycle_ms of every solve
+  double sim_time_s = 0.0;
+  double wall_s = 0.0;
+  std::string summary_json;        // the sim's summary
+};
+
+// Throws ConfigError / std::invalid_argument on a bad scenario, config or zone name.
+TrialResult run_trial(const TrialSpec& spec);
+
+}  // namespace gust::closed_loop

@@ -1,0 +1,6 @@
+if(TARGET gust_closed_loop)
+  add_executable(gust_closed_loop_tests closed_loop_test.cpp)
+  target_link_libraries(gust_closed_loop_tests PRIVATE gust_closed_loop GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_closed_loop_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(gust_closed_loop_tests PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,58 @@
+// The whole stack flies: sim + force estimator + mapping + front-end + corridor + NMPC on
+// one LockstepBus, through the wind zone of wind_corridor to the goal.
+#include <gtest/gtest.h>
+
+#include "gust/closed_loop/trial.hpp"
+#include "gust/core/config.hpp"
+
+namespace gust::closed_loop {
+namespace {
+
+TrialSpec wind_corridor(Method m, const Eigen::Vector3d& force, uint64_t seed) {
+  TrialSpec s;
+  s.scenario_file = GUST_SOURCE_DIR "/config/scenarios/wind_corridor.yaml";
+  s.config_dir = GUST_SOURCE_DIR "/config";
+  s.method = m;
+  s.zone_force = force;
+  s.seed = seed;
+  return s;
+}
+
+TEST(ClosedLoop, ProposedFliesThroughTheWindZoneToTheGoalDeterministically) {
+  const TrialResult a = run_trial(wind_corridor(Method::kProposed, {0, 1.0, 0}, 1));
+  EXPECT_TRUE(a.success) << a.summary_json;
+  EXPECT_FALSE(a.collision) << a.summary_json;
+  EXPECT_GT(a.min_clearance_m, 0.0) << a.summary_json;
+  EXPECT_GT(a.traj_time_s, 9.0) << "18 m at <= 2 m/s";
+  EXPECT_LT(a.traj_time_s, 40.0) << a.summary_json;
+  EXPECT_FALSE(a.nmpc_ms.empty());
+  const TrialResult b = run_trial(wind_corridor(Method::kProposed, {0, 1.0, 0}, 1));
+  EXPECT_EQ(a.summary_json, b.summary_json) << "same seed, same flight";
+  EXPECT_EQ(a.replans, b.replans);
+}
+
+// The paper's point: pushed by 2 m/s^2 toward the corridor walls, the force-aware stack
+// keeps a wider margin than the same stack ignoring the force (deterministic: seed 1).
+TEST(ClosedLoop, ForceAwarenessKeepsMoreClearanceThanTheUnawareBaseline) {
+  const TrialResult aware = run_trial(wind_corridor(Method::kProposed, {0, 2.0, 0}, 1));
+  const TrialResult unaware = run_trial(wind_corridor(Method::kUnaware, {0, 2.0, 0}, 1));
+  EXPECT_TRUE(aware.success) << aware.summary_json;
+  EXPECT_GT(aware.min_clearance_m, unaware.min_clearance_m + 0.1)
+      << "aware " << aware.summary_json << "\nunaware " << unaware.summary_json;
+}
+
+TEST(ClosedLoop, BadSpecsFailClearly) {
+  TrialSpec s = wind_corridor(Method::kProposed, {0, 1, 0}, 1);
+  s.zone_name = "no_such_zone";
+  try {
+    run_trial(s);
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("no force zone named 'no_such_zone'"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(parse_method("unaware+observer"), Method::kUnawareObserver);
+  EXPECT_EQ(parse_method("fast"), std::nullopt);
+}
+
+}  // namespace
+}  // namespace gust::closed_loop
