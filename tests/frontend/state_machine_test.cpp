@@ -229,6 +229,27 @@ TEST_F(Fsm, MostlyFlownPartialPathIsExtended) {
   EXPECT_EQ(ticks, 41);  // > 2.0 s of the 4 s path: the 41st tick (2.05 s)
 }
 
+// Seen in the closed loop: a partial path ending 0.54 m short of the goal. Its predicted
+// end passed within a loose goal tolerance (DONE, then nothing replans: stuck short), and
+// the released 0.7 m end-gap rule never replaced it. Now DONE needs the path to end at the
+// goal, and a consumed path that does not is always replaced.
+TEST_F(Fsm, APartialPathEndingShortOfTheGoalIsReplacedNotDone) {
+  at({0, 0, 1}, {0, 0, 0});
+  set_goal({5.5, 0.2, 1});
+  tick();
+  succeed({5, 0, 1}, 4.0, true);  // partial: ends 0.54 m from the goal
+  ASSERT_EQ(fsm.state(), S::kExecute);
+  in.prediction_end = {5.45, 0.15, 1.0};  // the prediction overshoots toward the goal
+  int ticks = 0;
+  while (fsm.state() == S::kExecute && ticks < 100) {
+    at({0.05 * ticks, 0, 1});
+    tick();
+    ++ticks;
+  }
+  expect_transition(last, S::kExecute, S::kReplan, R::kPathConsumed);
+  EXPECT_EQ(ticks, 41);
+}
+
 TEST_F(Fsm, GoalReachedWhenThePredictedEndIsWithinTolerance) {
   to_execute();
   at({4.8, 0, 1}, {0.1, 0, 0});

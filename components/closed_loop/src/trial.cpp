@@ -102,7 +102,9 @@ TrialResult run_trial_here(const TrialSpec& spec) {
     g.x(scenario.goals[i].x());
     g.y(scenario.goals[i].y());
     g.z(scenario.goals[i].z());
-    g.tolerance(scenario.goal_tolerance_m);
+    // 0: the planner's own tolerance (0.15 m on the predicted end), inside the sim's
+    // goal_tolerance_m (0.3 m on the true position) that decides success.
+    g.tolerance(0.0);
     goal_pub.publish(g);
   };
   bus.schedule_at(from_sec(spec.first_goal_s), [&] { publish_goal(0); });

@@ -161,6 +161,9 @@ bool ReplanStateMachine::goal_reached(const PlannerInputs& in, double* distance)
   if (!p.allFinite()) return false;
   const double tol = goal_->tolerance > 0 ? goal_->tolerance : options_.goal_tolerance;
   *distance = (p - goal_->position).norm();
+  // The current path must end at the goal too: the prediction of a partial path that
+  // stops short can pass within the tolerance, and after DONE nothing replans.
+  if (has_path_ && (path_end_ - goal_->position).norm() > tol) return false;
   return *distance <= tol;
 }
 
@@ -224,8 +227,12 @@ std::optional<Transition> ReplanStateMachine::check_execute(const PlannerInputs&
   if (has_path_ && goal_) {
     const double flown = to_sec(now - path_start_);
     const double end_gap = (path_end_ - goal_->position).norm();
+    // A path that does not end at the goal (within its tolerance) is always replaced once
+    // consumed: with the released 0.7 m alone, a partial path ending 0.5 m short would
+    // never be replaced, and DONE needs the path to end at the goal.
+    const double tol = goal_->tolerance > 0 ? goal_->tolerance : options_.goal_tolerance;
     if (flown > options_.consumed_fraction * path_duration_ &&
-        end_gap > options_.consumed_end_goal_distance)
+        end_gap > std::min(options_.consumed_end_goal_distance, tol))
       return go(PlannerState::kReplan, TransitionReason::kPathConsumed,
                 num(flown) + " s of a " + num(path_duration_) + " s path flown, its end " +
                     num(end_gap) + " m from the goal",
