@@ -60,3 +60,14 @@ if(TARGET gust_closed_loop)
   gust_app(gust_bench gust_bench.cpp)
   target_link_libraries(gust_bench PRIVATE gust_closed_loop Threads::Threads)
 endif()
+
+# Process supervisor (config/launch/*.yaml).
+if(TARGET gust_launch_lib AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gust_launch.cpp)
+  gust_app(gust_launch gust_launch.cpp)
+  target_link_libraries(gust_launch PRIVATE gust_launch_lib)
+endif()
+# Live web viewer.
+if(TARGET gust_viz_component AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gust_viz.cpp)
+  gust_app(gust_viz gust_viz.cpp)
+  target_link_libraries(gust_viz PRIVATE gust_viz_component)
+endif()
