@@ -99,6 +99,7 @@ KinodynamicAstar::KinodynamicAstar(const SearchOptions& options) : options_(opti
   table_nodes_.assign(1 << 16, -1);
   table_gen_.assign(1 << 16, 0);
   init_primitives_.reserve(static_cast<size_t>(options_.init_durations));
+  unsure_.reserve(1024);
 }
 
 std::array<std::vector<double>, 3> KinodynamicAstar::input_levels_for(
@@ -163,9 +164,12 @@ bool KinodynamicAstar::key_of(const Eigen::Vector3d& p, const Eigen::Vector3d& v
                               uint64_t* key) const {
   uint64_t k = 0;
   for (int a = 0; a < 3; ++a) {
-    const double q = std::floor((p[a] - origin_[a]) * inv_pos_res_);
-    if (!(q > -kPosKeyCenter && q < kPosKeyCenter)) return false;
-    k |= static_cast<uint64_t>(static_cast<int32_t>(q) + kPosKeyCenter) << (16 * a);
+    const double t = (p[a] - origin_[a]) * inv_pos_res_;
+    if (!(t > -kPosKeyCenter && t < kPosKeyCenter - 1)) return false;  // NaN too
+    int32_t q = static_cast<int32_t>(t);  // floor without the libm call
+    q -= static_cast<double>(q) > t;
+    if (q <= -kPosKeyCenter) return false;
+    k |= static_cast<uint64_t>(q + kPosKeyCenter) << (16 * a);
   }
   if (inv_vel_res_ > 0) {
     for (int a = 0; a < 3; ++a) {
@@ -232,19 +236,20 @@ bool KinodynamicAstar::primitive_free(const Eigen::Vector3d& p, const Eigen::Vec
       1, static_cast<int>(std::ceil(options_.collision_substeps * duration / options_.tau - 1e-9)));
   // The end first (a primitive into an obstacle usually fails there), then the middle,
   // then the rest by stride: a blocked primitive is found after few checks.
-  if (!point_free(p + duration * v + (0.5 * duration * duration) * a, checker)) return false;
+  unsure_.clear();
+  if (!point_quick(p + duration * v + (0.5 * duration * duration) * a, checker)) return false;
   const auto at = [&](int k) {
     const double t = duration * static_cast<double>(k) / n;
     return p + t * v + (0.5 * t * t) * a;
   };
   const int mid = n / 2;
-  if (mid > 0 && !point_free(at(mid), checker)) return false;
+  if (mid > 0 && !point_quick(at(mid), checker)) return false;
   for (int stride : {4, 1})
     for (int k = 1; k < n; ++k) {
       if (k == mid || (stride == 4 ? k % 4 != 0 : k % 4 == 0)) continue;
-      if (!point_free(at(k), checker)) return false;
+      if (!point_quick(at(k), checker)) return false;
     }
-  return true;
+  return unsure_free(checker);
 }
 
 bool KinodynamicAstar::try_shot(const Node& node, const CollisionChecker& checker) {
@@ -272,11 +277,13 @@ bool KinodynamicAstar::try_shot(const Node& node, const CollisionChecker& checke
     if (!ok) continue;
     const double dt = options_.tau / options_.collision_substeps;
     const int n = std::max(1, static_cast<int>(std::ceil(t_end / dt)));
+    unsure_.clear();
     for (int k = 1; k <= n; ++k) {
       const double s = t_end * static_cast<double>(k) / n;
       const Eigen::Vector3d p = c.col(0) + s * (c.col(1) + s * (c.col(2) + s * c.col(3)));
-      if (!point_free(p, checker)) return false;
+      if (!point_quick(p, checker)) return false;
     }
+    if (!unsure_free(checker)) return false;
     shot_coeffs_ = c;
     shot_duration_ = t_end;
     shot_cost_ = connection_cost(node.p, node.v, goal_p_, goal_v_, force_, options_.time_weight,

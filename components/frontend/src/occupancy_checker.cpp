@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "gust/mapping/occupancy_view.hpp"
@@ -21,11 +22,17 @@ bool OccupancyViewChecker::known_region(Eigen::Vector3d* min, Eigen::Vector3d* m
   return true;
 }
 
-// Labels, for a voxel c and an occupied voxel at integer offset o from it (res = edge):
-// over all points p in c, the distance from p to o's cube ranges within
-//   [res |max(|o| - 1, 0)|, res |o|]     (per axis; |.| the Euclidean norm),
-// so c is kBlocked when some occupied o has res |o| < r, kFree when no occupied o has
-// res |max(|o| - 1, 0)| <= r, and kBoundary otherwise (decided per query, exactly).
+// Labels. A label cell (edge res / sub) is kBlocked when some occupied voxel cube lies
+// within r of every point of the cell, kFree when no occupied cube lies within r of any
+// point of it, kBoundary otherwise (decided per query, exactly). Per axis, the distance
+// from a point of the cell to a cube ranges between the gaps of the cell's nearest and
+// farthest points, independently per axis, so with D_near(c) = min_o sum_axes gap_near^2
+// and D_far(c) = min_o sum_axes gap_far^2 (cells^2, exact integers):
+//   kBlocked iff D_far < (r / cell)^2,  kFree iff D_near > (r / cell)^2.
+// Both are separable min-plus transforms: along x from the nearest occupied voxel on each
+// side (the gaps grow monotonically away from the cell), then along y and z over the
+// voxels within reach, vectorised over whole x rows. Ties (distance exactly r) go to the
+// exact query: float rounding decides them there.
 InflatedViewChecker::InflatedViewChecker(const mapping::OccupancyView& view, double radius)
     : view_(&view),
       radius_(radius),
@@ -45,18 +52,15 @@ InflatedViewChecker::InflatedViewChecker(const mapping::OccupancyView& view, dou
   const int64_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
   words_per_row_ = (nx + 63) / 64;
   bits_.assign(static_cast<size_t>(words_per_row_ * ny * nz), 0);
-  labels_.assign(static_cast<size_t>(nx * ny * nz), kFree);
 
   // Occupancy per the view's policy. With unknown free (the default) only Occupied voxels
   // count, and the view lists them; otherwise ask voxel by voxel.
-  std::vector<std::array<int64_t, 3>> occupied;
   const auto add = [&](const Eigen::Vector3d& c) {
     std::array<int64_t, 3> k;
     for (int a = 0; a < 3; ++a)
       k[static_cast<size_t>(a)] = static_cast<int64_t>(std::floor((c[a] - origin_[a]) * inv_resolution_));
     if (k[0] < 0 || k[1] < 0 || k[2] < 0 || k[0] >= nx || k[1] >= ny || k[2] >= nz) return;
     bits_[static_cast<size_t>((k[1] + ny * k[2]) * words_per_row_ + (k[0] >> 6))] |= uint64_t{1} << (k[0] & 63);
-    occupied.push_back(k);
   };
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * resolution_);
   if (view.policy().unknown_in_window == mapping::UnknownPolicy::kFree) {
@@ -69,34 +73,185 @@ InflatedViewChecker::InflatedViewChecker(const mapping::OccupancyView& view, dou
           if (view.is_occupied(c)) add(c);
         }
   }
+  build_near_tables();
+  build_labels();
+}
 
-  // Stencils in voxel units.
-  const double rv = radius / resolution_;
-  const int reach = static_cast<int>(std::ceil(rv)) + 1;  // the near2 test below trims it
-  struct Offset {
-    int x, y, z;
-    uint8_t label;
-  };
-  std::vector<Offset> stencil;
-  for (int z = -reach; z <= reach; ++z)
-    for (int y = -reach; y <= reach; ++y)
-      for (int x = -reach; x <= reach; ++x) {
-        const auto shrink = [](int v) { return std::max(std::abs(v) - 1, 0); };
-        const double near2 = static_cast<double>(shrink(x) * shrink(x) + shrink(y) * shrink(y) +
-                                                 shrink(z) * shrink(z));
-        if (near2 > rv * rv + 1e-9) continue;
-        // Ties (distance exactly r) go to the exact query: float rounding decides them there.
-        const bool blocks = static_cast<double>(x * x + y * y + z * z) < rv * rv - 1e-9;
-        stencil.push_back({x, y, z, blocks ? uint8_t{kBlocked} : uint8_t{kBoundary}});
-      }
-  for (const auto& k : occupied)
-    for (const Offset& o : stencil) {
-      const int64_t qx = k[0] + o.x, qy = k[1] + o.y, qz = k[2] + o.z;
-      if (qx < 0 || qy < 0 || qz < 0 || qx >= nx || qy >= ny || qz >= nz) continue;
-      uint8_t& l = labels_[static_cast<size_t>(qx + nx * (qy + ny * qz))];
-      l = std::max(l, o.label);
+void InflatedViewChecker::build_near_tables() {
+  const int64_t nx = dims_[0], rows = dims_[1] * dims_[2];
+  near_left_.assign(static_cast<size_t>(nx * rows), kNoNear);
+  near_right_.assign(near_left_.size(), kNoNear);
+  for (int64_t r = 0; r < rows; ++r) {
+    const uint64_t* row = &bits_[static_cast<size_t>(r * words_per_row_)];
+    bool any = false;
+    for (int64_t w = 0; w < words_per_row_; ++w) any = any || row[w] != 0;
+    if (!any) continue;
+    uint8_t* left = &near_left_[static_cast<size_t>(r * nx)];
+    uint8_t* right = &near_right_[static_cast<size_t>(r * nx)];
+    int64_t last = -1;
+    for (int64_t x = 0; x < nx; ++x) {
+      if ((row[x >> 6] >> (x & 63)) & 1u) last = x;
+      if (last >= 0 && x - last < kNoNear) left[x] = static_cast<uint8_t>(x - last);
     }
-  boundary_count_ = static_cast<size_t>(std::count(labels_.begin(), labels_.end(), kBoundary));
+    last = -1;
+    for (int64_t x = nx - 1; x >= 0; --x) {
+      if ((row[x >> 6] >> (x & 63)) & 1u) last = x;
+      if (last >= 0 && last - x < kNoNear) right[x] = static_cast<uint8_t>(last - x);
+    }
+  }
+}
+
+namespace {
+
+// Gap (in label cells) along one axis between a cell and the cube of the voxel d voxels
+// from the cell's voxel, for the cell's nearest (near) or farthest point; q = the cell's
+// index within its voxel. Cube [lo, lo + sub] against cell [0, 1], in cells.
+int64_t axis_gap(int64_t sub, int64_t q, int64_t d, bool near) {
+  const int64_t lo = sub * d - q;
+  return near ? std::max<int64_t>({0, lo - 1, -(lo + sub)}) : std::max<int64_t>({0, lo, 1 - (lo + sub)});
+}
+
+constexpr uint8_t InflatedViewCheckerNoNear = 255;
+
+template <class T>
+struct LabelTransform {
+  // In: the packed occupancy rows. Out: 2-bit labels, *boundary the kBoundary count.
+  static void run(const std::vector<uint8_t>& near_left, const std::vector<uint8_t>& near_right,
+                  const std::array<int64_t, 3>& dims, int64_t sub, int64_t reach, int64_t cap,
+                  int64_t block_below, std::vector<uint8_t>* labels, size_t* boundary) {
+    const int64_t nx = dims[0], ny = dims[1], nz = dims[2];
+    const int64_t W = sub * nx, H = sub * ny, D = sub * nz;
+    const T tcap = static_cast<T>(cap);
+    const auto sq_cap = [&](int64_t g) { return static_cast<T>(std::min(cap, g * g)); };
+    // gap^2 tables per cell-in-voxel q and voxel offset d in [-reach, reach].
+    const int64_t taps = 2 * reach + 1;
+    std::vector<T> g_near(static_cast<size_t>(sub * taps)), g_far(static_cast<size_t>(sub * taps));
+    for (int64_t q = 0; q < sub; ++q)
+      for (int64_t d = -reach; d <= reach; ++d) {
+        g_near[static_cast<size_t>(q * taps + d + reach)] = sq_cap(axis_gap(sub, q, d, true));
+        g_far[static_cast<size_t>(q * taps + d + reach)] = sq_cap(axis_gap(sub, q, d, false));
+      }
+
+    // Along x: rows (y, z) of W cells.
+    std::vector<T> a_near(static_cast<size_t>(W * ny * nz), tcap), a_far(a_near.size(), tcap);
+    std::vector<uint8_t> a_used(static_cast<size_t>(ny * nz), 0);
+    for (int64_t r = 0; r < ny * nz; ++r) {
+      const uint8_t* left = &near_left[static_cast<size_t>(r * nx)];
+      const uint8_t* right = &near_right[static_cast<size_t>(r * nx)];
+      bool any = false;
+      for (int64_t x = 0; x < nx && !any; ++x) any = left[x] != InflatedViewCheckerNoNear;
+      if (!any) continue;
+      a_used[static_cast<size_t>(r)] = 1;
+      T* out_n = &a_near[static_cast<size_t>(r * W)];
+      T* out_f = &a_far[static_cast<size_t>(r * W)];
+      for (int64_t j = 0; j < W; ++j) {
+        const int64_t x = j / sub, q = j % sub;
+        T n = tcap, f = tcap;
+        for (const int64_t d : {-static_cast<int64_t>(left[x]), static_cast<int64_t>(right[x])}) {
+          if (d < -reach || d > reach) continue;
+          n = std::min(n, g_near[static_cast<size_t>(q * taps + d + reach)]);
+          f = std::min(f, g_far[static_cast<size_t>(q * taps + d + reach)]);
+        }
+        out_n[j] = n;
+        out_f[j] = f;
+      }
+    }
+
+    // Along y: rows (jy, z).
+    std::vector<T> b_near(static_cast<size_t>(W * H * nz), tcap), b_far(b_near.size(), tcap);
+    std::vector<uint8_t> b_used(static_cast<size_t>(H * nz), 0);
+    for (int64_t z = 0; z < nz; ++z)
+      for (int64_t jy = 0; jy < H; ++jy) {
+        const int64_t y = jy / sub, q = jy % sub;
+        T* out_n = &b_near[static_cast<size_t>((z * H + jy) * W)];
+        T* out_f = &b_far[static_cast<size_t>((z * H + jy) * W)];
+        for (int64_t d = -reach; d <= reach; ++d) {
+          const int64_t oy = y + d;
+          if (oy < 0 || oy >= ny || !a_used[static_cast<size_t>(oy + ny * z)]) continue;
+          const T gn = g_near[static_cast<size_t>(q * taps + d + reach)];
+          const T gf = g_far[static_cast<size_t>(q * taps + d + reach)];
+          if (gn >= tcap) continue;
+          b_used[static_cast<size_t>(z * H + jy)] = 1;
+          const T* in_n = &a_near[static_cast<size_t>((oy + ny * z) * W)];
+          const T* in_f = &a_far[static_cast<size_t>((oy + ny * z) * W)];
+          for (int64_t j = 0; j < W; ++j) out_n[j] = std::min<T>(out_n[j], static_cast<T>(in_n[j] + gn));
+          if (gf < tcap)
+            for (int64_t j = 0; j < W; ++j) out_f[j] = std::min<T>(out_f[j], static_cast<T>(in_f[j] + gf));
+        }
+      }
+
+    // Along z, then label rows (jy, jz).
+    labels->assign(static_cast<size_t>((W * H * D + 3) / 4), 0);
+    std::vector<T> c_near(static_cast<size_t>(W)), c_far(static_cast<size_t>(W));
+    std::vector<uint8_t> l(static_cast<size_t>(W));
+    size_t count = 0;
+    for (int64_t jz = 0; jz < D; ++jz)
+      for (int64_t jy = 0; jy < H; ++jy) {
+        const int64_t z = jz / sub, q = jz % sub;
+        bool used = false;
+        for (int64_t d = -reach; d <= reach; ++d) {
+          const int64_t oz = z + d;
+          if (oz < 0 || oz >= nz || !b_used[static_cast<size_t>(oz * H + jy)]) continue;
+          const T gn = g_near[static_cast<size_t>(q * taps + d + reach)];
+          const T gf = g_far[static_cast<size_t>(q * taps + d + reach)];
+          if (gn >= tcap) continue;
+          if (!used) {
+            std::fill(c_near.begin(), c_near.end(), tcap);
+            std::fill(c_far.begin(), c_far.end(), tcap);
+            used = true;
+          }
+          const T* in_n = &b_near[static_cast<size_t>((oz * H + jy) * W)];
+          const T* in_f = &b_far[static_cast<size_t>((oz * H + jy) * W)];
+          for (int64_t j = 0; j < W; ++j) c_near[static_cast<size_t>(j)] = std::min<T>(c_near[static_cast<size_t>(j)], static_cast<T>(in_n[j] + gn));
+          if (gf < tcap)
+            for (int64_t j = 0; j < W; ++j) c_far[static_cast<size_t>(j)] = std::min<T>(c_far[static_cast<size_t>(j)], static_cast<T>(in_f[j] + gf));
+        }
+        if (!used) continue;  // nothing within reach: all kFree (0)
+        const T tblock = static_cast<T>(block_below);
+        for (int64_t j = 0; j < W; ++j)
+          l[static_cast<size_t>(j)] = static_cast<uint8_t>((c_near[static_cast<size_t>(j)] < tcap) +
+                                                           (c_far[static_cast<size_t>(j)] < tblock));
+        const size_t base = static_cast<size_t>((jz * H + jy) * W);
+        for (int64_t j = 0; j < W; ++j) {
+          const uint8_t v = l[static_cast<size_t>(j)];
+          if (!v) continue;
+          count += v == kBoundaryLabel;
+          const size_t i = base + static_cast<size_t>(j);
+          (*labels)[i >> 2] = static_cast<uint8_t>((*labels)[i >> 2] | (v << (2 * (i & 3))));
+        }
+      }
+    *boundary = count;
+  }
+  static constexpr uint8_t kBoundaryLabel = 1;
+};
+
+}  // namespace
+
+void InflatedViewChecker::build_labels() {
+  const int64_t voxels = dims_[0] * dims_[1] * dims_[2];
+  sub_ = 8 * voxels <= kMaxLabelCells ? 2 : 1;
+  inv_cell_ = sub_ * inv_resolution_;
+  for (size_t a = 0; a < 3; ++a) cell_dims_[a] = sub_ * dims_[a];
+  cell_count_ = static_cast<size_t>(cell_dims_[0] * cell_dims_[1] * cell_dims_[2]);
+  labels_.clear();
+  boundary_count_ = 0;
+  if (voxels == 0) return;
+  const double rc2 = (radius_ * inv_cell_) * (radius_ * inv_cell_);  // (r / cell)^2
+  const int64_t cap = static_cast<int64_t>(std::floor(rc2 + 1e-9)) + 1;     // kFree iff D_near >= cap
+  const int64_t block_below = static_cast<int64_t>(std::ceil(rc2 - 1e-9));  // kBlocked iff D_far < it
+  const int64_t reach = static_cast<int64_t>(std::ceil(radius_ * inv_resolution_)) + 1;
+  static_assert(kNoNear == InflatedViewCheckerNoNear);
+  if (reach >= kNoNear)  // a radius of hundreds of voxels: no labels, every query exact
+    labels_.clear();
+  else if (2 * cap < 255)
+    LabelTransform<uint8_t>::run(near_left_, near_right_, dims_, sub_, reach, cap, block_below, &labels_,
+                                 &boundary_count_);
+  else if (2 * cap < 65535)
+    LabelTransform<uint16_t>::run(near_left_, near_right_, dims_, sub_, reach, cap, block_below, &labels_,
+                                  &boundary_count_);
+  else  // a radius of hundreds of voxels: no labels, every query exact
+    labels_.clear();
+  if (labels_.empty()) boundary_count_ = cell_count_;
 }
 
 namespace {
@@ -104,6 +259,32 @@ namespace {
 inline double slab(double c, int32_t key, double res) {
   const double lo = (key - mapping::kKeyCenter) * res;
   return std::max({0.0, lo - c, c - (lo + res)});
+}
+// Lowest set bit of the row in [from, to], or -1.
+inline int64_t first_set(const uint64_t* row, int64_t from, int64_t to) {
+  if (from > to) return -1;
+  int64_t w = from >> 6;
+  uint64_t word = row[w] & (~uint64_t{0} << (from & 63));
+  const int64_t w_end = to >> 6;
+  while (!word) {
+    if (++w > w_end) return -1;
+    word = row[w];
+  }
+  const int64_t x = w * 64 + __builtin_ctzll(word);
+  return x <= to ? x : -1;
+}
+// Highest set bit of the row in [from, to], or -1.
+inline int64_t last_set(const uint64_t* row, int64_t from, int64_t to) {
+  if (from > to) return -1;
+  int64_t w = to >> 6;
+  uint64_t word = row[w] & ((to & 63) == 63 ? ~uint64_t{0} : (uint64_t{2} << (to & 63)) - 1);
+  const int64_t w_begin = from >> 6;
+  while (!word) {
+    if (--w < w_begin) return -1;
+    word = row[w];
+  }
+  const int64_t x = w * 64 + 63 - __builtin_clzll(word);
+  return x >= from ? x : -1;
 }
 }  // namespace
 
@@ -123,7 +304,13 @@ bool InflatedViewChecker::exact_occupied(const Eigen::Vector3d& p, double radius
   }
   const double r2 = radius * radius;
   const int64_t x0 = lo[0] - key_lo_[0], x1 = hi[0] - key_lo_[0];
-  const int64_t w0 = x0 >> 6, w1 = x1 >> 6;
+  // The slab distance along x grows away from p's own key on either side (the same float
+  // arithmetic, monotone), so per row only the nearest occupied voxel on each side can
+  // decide: the same answer as testing every voxel of the row.
+  const int64_t xp = std::clamp<int64_t>(
+      static_cast<int64_t>(mapping::coord_to_key(p.x(), inv_resolution_)) - key_lo_[0], x0 - 1, x1 + 1);
+  const int64_t rs = std::max(xp, x0), ls = std::min(xp - 1, x1);
+  const int64_t nx = dims_[0];
   for (int32_t z = lo[2]; z <= hi[2]; ++z) {
     const double dz = slab(p.z(), z, resolution_);
     const double dz2 = dz * dz;
@@ -132,46 +319,56 @@ bool InflatedViewChecker::exact_occupied(const Eigen::Vector3d& p, double radius
       const double dy = slab(p.y(), y, resolution_);
       const double dzy2 = dz2 + dy * dy;
       if (dzy2 > r2) continue;
-      const uint64_t* row =
-          &bits_[static_cast<size_t>(((y - key_lo_[1]) + dims_[1] * (z - key_lo_[2])) * words_per_row_)];
-      for (int64_t w = w0; w <= w1; ++w) {
-        uint64_t word = row[w];
-        if (w == w0) word &= ~uint64_t{0} << (x0 & 63);
-        if (w == w1 && (x1 & 63) != 63) word &= (uint64_t{1} << ((x1 & 63) + 1)) - 1;
-        while (word) {
-          const int64_t x = w * 64 + __builtin_ctzll(word);
-          word &= word - 1;
-          const double dx = slab(p.x(), static_cast<int32_t>(x) + key_lo_[0], resolution_);
-          if (dzy2 + dx * dx <= r2) return true;
-        }
+      const int64_t row_index = (y - key_lo_[1]) + dims_[1] * (z - key_lo_[2]);
+      const uint8_t* left = &near_left_[static_cast<size_t>(row_index * nx)];
+      const uint8_t* right = &near_right_[static_cast<size_t>(row_index * nx)];
+      const uint64_t* row = &bits_[static_cast<size_t>(row_index * words_per_row_)];
+      int64_t xr = -1, xl = -1;
+      if (rs <= x1) {
+        if (right[rs] != kNoNear) xr = rs + right[rs] <= x1 ? rs + right[rs] : -1;
+        else xr = first_set(row, rs + kNoNear, x1);  // farther than the table says
+      }
+      if (ls >= x0) {
+        if (left[ls] != kNoNear) xl = ls - left[ls] >= x0 ? ls - left[ls] : -1;
+        else xl = last_set(row, x0, ls - kNoNear);
+      }
+      for (const int64_t x : {xr, xl}) {
+        if (x < 0) continue;
+        const double dx = slab(p.x(), static_cast<int32_t>(x) + key_lo_[0], resolution_);
+        if (dzy2 + dx * dx <= r2) return true;
       }
     }
   }
   return false;
 }
 
-bool InflatedViewChecker::is_free(const Eigen::Vector3d& p, double radius) const {
-  if (!p.allFinite()) return false;
-  if (radius != radius_) return !exact_occupied(p, radius);
+QuickCheck InflatedViewChecker::quick_check(const Eigen::Vector3d& p, double radius) const {
+  if (radius != radius_ || labels_.empty()) return QuickCheck::kUnsure;
   std::array<int64_t, 3> k;
   for (int a = 0; a < 3; ++a) {
-    const double f = std::floor((p[a] - origin_[a]) * inv_resolution_);
-    // Outside, or in the outermost voxel layer: the window faces decide, exactly.
-    if (!(f >= 1) || !(f < static_cast<double>(dims_[static_cast<size_t>(a)] - 1)))
-      return !exact_occupied(p, radius);
+    const double f = (p[a] - origin_[a]) * inv_cell_;
+    // Outside, or in the outermost voxel layer: the window faces decide (NaN too). Inside
+    // f >= 1, so truncation is floor.
+    if (!(f >= sub_) || !(f < static_cast<double>(cell_dims_[static_cast<size_t>(a)] - sub_)))
+      return QuickCheck::kUnsure;
     k[static_cast<size_t>(a)] = static_cast<int64_t>(f);
   }
-  const uint8_t l = labels_[static_cast<size_t>(k[0] + dims_[0] * (k[1] + dims_[1] * k[2]))];
+  const uint8_t l = label(k[0], k[1], k[2]);
   if (l == kFree) {
     // Outside-window space occupied (the default policy): a sphere reaching past a face is
     // blocked, whatever the labels say.
     if (faces_block_)
       for (int a = 0; a < 3; ++a)
-        if (p[a] - origin_[a] <= radius || max_corner_[a] - p[a] <= radius) return false;
-    return true;
+        if (p[a] - origin_[a] <= radius || max_corner_[a] - p[a] <= radius) return QuickCheck::kBlocked;
+    return QuickCheck::kFree;
   }
-  if (l == kBlocked) return false;
-  return !exact_occupied(p, radius);
+  return l == kBlocked ? QuickCheck::kBlocked : QuickCheck::kUnsure;
+}
+
+bool InflatedViewChecker::is_free(const Eigen::Vector3d& p, double radius) const {
+  const QuickCheck q = quick_check(p, radius);
+  if (q != QuickCheck::kUnsure) return q == QuickCheck::kFree;
+  return p.allFinite() && !exact_occupied(p, radius);
 }
 
 bool InflatedViewChecker::known_region(Eigen::Vector3d* min, Eigen::Vector3d* max) const {

@@ -36,6 +36,10 @@ std::optional<Issue> first_issue(const ReplanOptions& o) {
   auto fin = [](double v) { return std::isfinite(v); };
   if (!(fin(o.force_dead_band) && o.force_dead_band >= 0))
     return bad("force_dead_band", o.force_dead_band, ">= 0 m/s^2");
+  if (!(fin(o.force_dead_band_hysteresis) && o.force_dead_band_hysteresis >= 0 &&
+        o.force_dead_band_hysteresis <= o.force_dead_band))
+    return bad("force_dead_band_hysteresis", o.force_dead_band_hysteresis,
+               "in [0, force_dead_band (" + num(o.force_dead_band) + ")] m/s^2");
   if (!(fin(o.force_replan_threshold) && o.force_replan_threshold > 0))
     return bad("force_replan_threshold", o.force_replan_threshold, "> 0 m/s^2");
   if (!(fin(o.force_jump_stop) && o.force_jump_stop > o.force_replan_threshold))
@@ -77,6 +81,8 @@ std::string ReplanOptions::validate() const {
 ReplanOptions ReplanOptions::load(const ConfigNode& node) {
   ReplanOptions o;
   o.force_dead_band = node.get<double>("force_dead_band", o.force_dead_band);
+  o.force_dead_band_hysteresis =
+      node.get<double>("force_dead_band_hysteresis", o.force_dead_band_hysteresis);
   o.force_replan_threshold = node.get<double>("force_replan_threshold", o.force_replan_threshold);
   o.force_jump_stop = node.get<double>("force_jump_stop", o.force_jump_stop);
   o.tracking_replan_distance =
@@ -128,7 +134,8 @@ const char* to_string(TransitionReason r) {
   return "unknown";
 }
 
-ReplanStateMachine::ReplanStateMachine(const ReplanOptions& options) : options_(options) {
+ReplanStateMachine::ReplanStateMachine(const ReplanOptions& options)
+    : options_(options), dead_band_(options.force_dead_band, options.force_dead_band_hysteresis) {
   if (const std::string bad = options_.validate(); !bad.empty())
     throw std::invalid_argument("ReplanOptions: " + bad);
 }
@@ -255,8 +262,7 @@ StepOutput ReplanStateMachine::step(const PlannerInputs& in) {
       force_jump = jump > options_.force_jump_stop;
     }
     last_raw_force_ = in.force;
-    for (int a = 0; a < 3; ++a)
-      accepted_force_[a] = std::abs(in.force[a]) < options_.force_dead_band ? 0.0 : in.force[a];
+    accepted_force_ = dead_band_.apply(in.force);
     status_.accepted_force = accepted_force_;
   }
 

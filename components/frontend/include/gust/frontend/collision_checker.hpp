@@ -13,12 +13,21 @@
 
 namespace gust::frontend {
 
+// Answer of CollisionChecker::quick_check.
+enum class QuickCheck : uint8_t { kFree, kBlocked, kUnsure };
+
 class CollisionChecker {
  public:
   virtual ~CollisionChecker() = default;
   // True when a sphere of `radius` (m, >= 0) centred at p touches no obstacle (and, for
   // bounded worlds, lies inside the bounds).
   virtual bool is_free(const Eigen::Vector3d& p, double radius) const = 0;
+  // A cheap first look: kFree / kBlocked only when is_free(p, radius) says so, kUnsure
+  // when only is_free can tell. Lets a caller testing many points reject on any blocked
+  // point before paying for the unsure ones. Default: is_free itself (never kUnsure).
+  virtual QuickCheck quick_check(const Eigen::Vector3d& p, double radius) const {
+    return is_free(p, radius) ? QuickCheck::kFree : QuickCheck::kBlocked;
+  }
   // The axis-aligned region (m, world) outside which everything counts as occupied, e.g.
   // the map window; false when there is none. The search clips its horizon to it, so a
   // goal outside the map gets a partial path to the map's edge instead of a failure.

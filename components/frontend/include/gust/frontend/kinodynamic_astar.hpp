@@ -95,7 +95,7 @@ struct SearchSummary {
   int expanded_nodes = 0;
   int max_expansions = 0;      // requested cap (SearchOptions::max_expansions)
   int generated_nodes = 0;     // nodes created or improved
-  int64_t collision_checks = 0;  // CollisionChecker::is_free calls
+  int64_t collision_checks = 0;  // points checked (CollisionChecker::quick_check calls)
   double time_budget_ms = 0.0;   // requested cap
   int64_t search_time_us = 0;  // wall time of search(), steady_clock
   double path_duration = 0.0;  // s
@@ -148,9 +148,18 @@ class KinodynamicAstar {
   void reset_scratch();
   bool primitive_free(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
                       const Eigen::Vector3d& a, double duration, const CollisionChecker& checker);
-  bool point_free(const Eigen::Vector3d& p, const CollisionChecker& checker) {
+  // Points of one primitive or shot are checked in two passes: quick_check on each (false
+  // on the first blocked point), then is_free on the points it was unsure of (unsure_).
+  bool point_quick(const Eigen::Vector3d& p, const CollisionChecker& checker) {
     ++collision_checks_;
-    return checker.is_free(p, options_.inflation_radius);
+    const QuickCheck q = checker.quick_check(p, options_.inflation_radius);
+    if (q == QuickCheck::kUnsure) unsure_.push_back(p);
+    return q != QuickCheck::kBlocked;
+  }
+  bool unsure_free(const CollisionChecker& checker) const {
+    for (const Eigen::Vector3d& p : unsure_)
+      if (!checker.is_free(p, options_.inflation_radius)) return false;
+    return true;
   }
   void build_primitives(const Eigen::Vector3d& nominal_force);
   // Horizon clipped to the checker's known region along start -> goal.
@@ -188,6 +197,7 @@ class KinodynamicAstar {
   uint32_t generation_ = 0;
   size_t table_size_ = 0;
   std::vector<Primitive> init_primitives_;
+  std::vector<Eigen::Vector3d> unsure_;
 };
 
 }  // namespace gust::frontend

@@ -7,12 +7,15 @@
 //  - OccupancyViewChecker: every query is OccupancyView::is_occupied_inflated (scans the
 //    ~(2r/res)^3 voxels of the sphere's bounding box).
 //  - InflatedViewChecker: the same answers, O(1) for most queries. Built once per map for
-//    one radius (the search's inflation_radius): each voxel is labelled "free for any
-//    point in it", "occupied for any point in it" or "near an obstacle surface"; only the
-//    last needs an exact query, which runs on a packed copy of the occupancy (one bit per
-//    voxel, rows along x) testing only the x-interval each row can reach, with the view's
-//    own arithmetic (so ties resolve identically). Build cost ~ occupied voxels x the
-//    ball's voxel count; build it when a map arrives, search many times.
+//    one radius (the search's inflation_radius): each label cell (half a voxel per axis,
+//    or a whole voxel on very large windows) is labelled "free for any point in it",
+//    "occupied for any point in it" or "near an obstacle surface"; only the last needs an
+//    exact query, which runs on a packed copy of the occupancy (one bit per voxel, rows
+//    along x) testing only the nearest occupied voxel on each side in each row, with the
+//    view's own arithmetic (so ties resolve identically). The labels come from two
+//    separable min-plus distance transforms (nearest and farthest point of a cell to
+//    each occupied cube), so the build costs O(cells x radius / resolution), not
+//    O(occupied voxels x ball volume): build it when a map arrives, search many times.
 #pragma once
 
 #include <Eigen/Core>
@@ -49,17 +52,29 @@ class InflatedViewChecker final : public CollisionChecker {
 
   // Exactly OccupancyViewChecker's answer, at any radius (other radii skip the labels).
   bool is_free(const Eigen::Vector3d& p, double radius) const override;
+  // The label alone (kUnsure near a surface, or at another radius, or at the window's
+  // outermost voxel layer).
+  QuickCheck quick_check(const Eigen::Vector3d& p, double radius) const override;
   bool known_region(Eigen::Vector3d* min, Eigen::Vector3d* max) const override;
 
   double radius() const { return radius_; }
-  // Voxels labelled "near a surface" (exact query needed), for benchmarks.
+  // Label cells "near a surface" (exact query needed) and all label cells, for benchmarks.
   size_t boundary_voxels() const { return boundary_count_; }
-  size_t voxels() const { return labels_.size(); }
+  size_t voxels() const { return cell_count_; }
+  // Label cells per voxel edge (2, or 1 on windows above kMaxLabelCells half-voxel cells).
+  int cells_per_voxel() const { return sub_; }
+  static constexpr int64_t kMaxLabelCells = int64_t{1} << 25;
 
  private:
   enum Label : uint8_t { kFree = 0, kBoundary = 1, kBlocked = 2 };
   // OccupancyView::is_occupied_inflated on the packed bits.
   bool exact_occupied(const Eigen::Vector3d& p, double radius) const;
+  void build_near_tables();
+  void build_labels();
+  uint8_t label(int64_t x, int64_t y, int64_t z) const {
+    const size_t i = static_cast<size_t>(x + cell_dims_[0] * (y + cell_dims_[1] * z));
+    return (labels_[i >> 2] >> (2 * (i & 3))) & 3u;
+  }
   bool bit(int64_t x, int64_t y, int64_t z) const {
     return (bits_[static_cast<size_t>((y + dims_[1] * z) * words_per_row_ + (x >> 6))] >> (x & 63)) & 1u;
   }
@@ -75,7 +90,15 @@ class InflatedViewChecker final : public CollisionChecker {
   std::array<int32_t, 3> key_lo_{0, 0, 0};  // OctoMap key of voxel (0, 0, 0)
   int64_t words_per_row_ = 0;
   std::vector<uint64_t> bits_;   // occupied (per the view's policy), rows along x
-  std::vector<uint8_t> labels_;  // Label per voxel, x fastest
+  // Per voxel (x fastest): voxels to the nearest occupied voxel of its row at or before
+  // (near_left_) / at or after (near_right_) it; kNoNear when none within kNoNear - 1.
+  static constexpr uint8_t kNoNear = 255;
+  std::vector<uint8_t> near_left_, near_right_;
+  int sub_ = 2;                  // label cells per voxel edge
+  double inv_cell_ = 0.0;        // 1 / label cell edge (1/m)
+  std::array<int64_t, 3> cell_dims_{0, 0, 0};
+  std::vector<uint8_t> labels_;  // 2-bit Label per cell, x fastest, 4 cells a byte
+  size_t cell_count_ = 0;
   size_t boundary_count_ = 0;
 };
 

@@ -34,9 +34,10 @@
 // prediction; max_plan_failures consecutive failed searches; a failed replan after the
 // path was hit by the map or the NMPC failed (the old path is not safe to keep).
 //
-// Accepted force: each valid estimate passed through a per-axis dead band (components
-// with |F_i| < force_dead_band become 0) so estimator noise around zero does not trigger
-// replans. Searches use the accepted force as the nominal force.
+// Accepted force: each valid estimate passed through a per-axis dead band with hysteresis
+// (an axis turns on at |F_i| >= force_dead_band and off below force_dead_band -
+// force_dead_band_hysteresis) so estimator noise around zero or around the band edge does
+// not trigger replans. Searches use the accepted force as the nominal force.
 //
 // Start state of a search: PLAN starts from odometry (the vehicle holds or hovers; input
 // zero, so start_a = the accepted force); REPLAN starts from the NMPC's predicted state at
@@ -50,6 +51,7 @@
 #include <optional>
 #include <string>
 
+#include "gust/core/dead_band.hpp"
 #include "gust/core/time.hpp"
 #include "gust/frontend/collision_checker.hpp"
 #include "gust/frontend/kinodynamic_astar.hpp"
@@ -65,6 +67,9 @@ namespace gust::frontend {
 // Loaded from the frontend YAML (node `replan`) by ReplanOptions::load.
 struct ReplanOptions {
   double force_dead_band = 0.5;         // m/s^2 per axis; key `force_dead_band`, >= 0
+  // m/s^2; an axis once past the band drops back to 0 only below force_dead_band minus
+  // this (gust/core/dead_band.hpp); key `force_dead_band_hysteresis`, in [0, force_dead_band]
+  double force_dead_band_hysteresis = 0.25;
   double force_replan_threshold = 0.5;  // m/s^2 per axis; key `force_replan_threshold`, > 0
   double force_jump_stop = 10.0;        // m/s^2 per axis; key `force_jump_stop`, > threshold
   double tracking_replan_distance = 1.0;  // m; key `tracking_replan_distance`, > 0
@@ -207,6 +212,7 @@ class ReplanStateMachine {
   PlannerState state_ = PlannerState::kWaitGoal;
   PlannerStatusView status_;
   std::optional<GoalInput> goal_;
+  ForceDeadBand dead_band_;
   Eigen::Vector3d accepted_force_ = Eigen::Vector3d::Zero();
   std::optional<Eigen::Vector3d> last_raw_force_;
   bool awaiting_report_ = false;
