@@ -9,8 +9,10 @@ polytope:
   box_half_extent: [2.0, 2.0, 1.0]  # m, local box around the seed (points cropped to it)
   inflation_radius: 0.3   # m, vehicle radius: obstacles keep this distance from every polytope
   max_halfspaces: 30      # box faces included
-  max_iterations: 3       # FIRI rounds (separation + MVIE)
-  convergence_tolerance: 0.02  # stop when the ellipsoid volume grows by less than this fraction
+  metric: inertia         # inertia | mvie: ellipsoid that steers each separation round
+  inertia_powers: [0.75, 0.5, 1.0]  # inertia: semi-axis powers, the next one on a stall
+  max_iterations: 12      # separation rounds (mvie: each followed by an MVIE solve)
+  convergence_tolerance: 0.005  # inertia: a round growing the volume less is a stall; mvie: stop
   seed_margin: 0.02       # m, every halfspace keeps the seed this far inside (less if tighter)
   mvie_tolerance: 0.01    # MVIE optimality gap, log-det units (1 % ellipsoid volume)
   initial_ellipsoid: clearance  # clearance | thin

@@ -212,10 +212,20 @@ int main(int argc, char** argv) {
       fast.convergence_tolerance = std::atof(argv[++i]);
     } else if (a == "--thin") {
       fast.initial_ellipsoid = InitialEllipsoid::kThin;
+    } else if (a == "--mvie") {
+      fast.metric = SeparationMetric::kMvie;
+    } else if (a == "--powers" && i + 1 < argc) {  // comma-separated inertia powers
+      fast.inertia_powers.clear();
+      for (std::string list = argv[++i]; !list.empty();) {
+        const size_t comma = list.find(',');
+        fast.inertia_powers.push_back(std::atof(list.substr(0, comma).c_str()));
+        list = comma == std::string::npos ? std::string() : list.substr(comma + 1);
+      }
     } else if (a == "--seeds" && i + 1 < argc) {
       n_seeds = std::max(1, std::atoi(argv[++i]));
     } else {
-      std::fprintf(stderr, "usage: %s [--seeds N] [--dump DIR] [--iterations N] [--convergence X] [--thin]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--seeds N] [--dump DIR] [--iterations N] [--convergence X] [--thin] [--mvie] "
+                   "[--powers P,P,...]\n", argv[0]);
       return 2;
     }
   }
@@ -228,6 +238,7 @@ int main(int argc, char** argv) {
   const char* tags[] = {"64k", "128k", "268k"};
   Figures all_fast, all_firi;
   std::vector<double> ratio;
+  std::vector<std::pair<double, std::string>> losers;  // (volume ratio < 1, which input)
   int not_smaller = 0;
   std::string per_size;
   for (int k = 0; k < 3; ++k) {
@@ -250,6 +261,8 @@ int main(int argc, char** argv) {
         not_smaller += ff.volume[i] >= fr.volume[i] ? 1 : 0;
       }
     ratio.insert(ratio.end(), rk.begin(), rk.end());
+    for (size_t i = 0; i < rk.size(); ++i)
+      if (rk[i] < 1.0) losers.push_back({rk[i], std::string(tags[k]) + " seed " + std::to_string(i)});
     std::printf(
         "%s: %zu points, %d trees, grid %.1f ms, %zu seeds, %.0f points in box (mean)\n"
         "  default: median %.1f us, p95 %.1f us, volume %.2f m3, %.1f halfspaces, %.2f rounds, failures %d, "
@@ -291,16 +304,22 @@ int main(int argc, char** argv) {
       dst.cap_exceeded += src.cap_exceeded;
     }
   }
+  std::sort(losers.begin(), losers.end());
+  std::printf("inputs below firi4: %zu of %zu", losers.size(), ratio.size());
+  for (size_t i = 0; i < std::min<size_t>(losers.size(), 8); ++i)
+    std::printf("%s %s (%.4f)", i ? "," : ":", losers[i].second.c_str(), losers[i].first);
+  std::printf("\n");
+  const double frac_ge = ratio.empty() ? 0.0 : static_cast<double>(not_smaller) / static_cast<double>(ratio.size());
   std::printf(
       "{\"polytope_us_median\": %.2f, \"polytope_us_p95\": %.2f, \"volume_m3_mean\": %.3f, \"halfspaces_mean\": %.2f, "
       "\"firi4_polytope_us_median\": %.2f, \"firi4_polytope_us_p95\": %.2f, \"firi4_volume_m3_mean\": %.3f, "
       "\"firi4_halfspaces_mean\": %.2f, \"volume_ratio_mean\": %.4f, \"volume_ratio_min\": %.4f, "
-      "\"volume_not_smaller_fraction\": %.3f, %s\"polytopes\": %zu, \"failures\": %d, \"violations\": %d, "
+      "\"volume_not_smaller_fraction\": %.3f, \"frac_ge_firi4\": %.4f, %s\"polytopes\": %zu, \"failures\": %d, \"violations\": %d, "
       "\"seed_outside\": %d, \"cap_exceeded\": %d}\n",
       percentile(all_fast.us, 0.5), percentile(all_fast.us, 0.95), mean(all_fast.volume), mean(all_fast.halfspaces),
       percentile(all_firi.us, 0.5), percentile(all_firi.us, 0.95), mean(all_firi.volume),
       mean(all_firi.halfspaces), mean(ratio), ratio.empty() ? 0.0 : *std::min_element(ratio.begin(), ratio.end()),
-      ratio.empty() ? 0.0 : static_cast<double>(not_smaller) / static_cast<double>(ratio.size()), per_size.c_str(),
+      frac_ge, frac_ge, per_size.c_str(),
       all_fast.us.size(), all_fast.failures + all_firi.failures, all_fast.violations + all_firi.violations,
       all_fast.seed_outside + all_firi.seed_outside, all_fast.cap_exceeded);
   return 0;

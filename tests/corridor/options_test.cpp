@@ -39,6 +39,9 @@ TEST(CorridorOptions, DefaultsAreValidAndMatchTheShippedFile) {
   EXPECT_DOUBLE_EQ(o.polytope.mvie_tolerance, d.polytope.mvie_tolerance);
   EXPECT_EQ(o.polytope.initial_ellipsoid, InitialEllipsoid::kClearance);
   EXPECT_EQ(o.polytope.final_mvie, d.polytope.final_mvie);
+  EXPECT_EQ(o.polytope.metric, SeparationMetric::kInertia);
+  EXPECT_EQ(o.polytope.inertia_powers, d.polytope.inertia_powers);
+  EXPECT_EQ(o.polytope.inertia_powers, (std::vector<double>{0.75, 0.5, 1.0}));
   EXPECT_DOUBLE_EQ(o.seed_length, d.seed_length);
   EXPECT_DOUBLE_EQ(o.reuse_margin, d.reuse_margin);
   EXPECT_DOUBLE_EQ(o.chord_tolerance, d.chord_tolerance);
@@ -49,7 +52,7 @@ TEST(CorridorOptions, DefaultsAreValidAndMatchTheShippedFile) {
 TEST(CorridorOptions, ReadsKeys) {
   auto root = ConfigNode::load_string(
       "seed_length: 2.5\nmax_polytopes: 7\npolytope: {inflation_radius: 0.2, box_half_extent: [3, 2.5, 1.5], "
-      "initial_ellipsoid: thin, final_mvie: true, max_halfspaces: 12}",
+      "initial_ellipsoid: thin, final_mvie: true, max_halfspaces: 12, metric: mvie, inertia_powers: [0.5, 1]}",
       "corridor.yaml");
   const CorridorOptions o = CorridorOptions::load(root);
   root.finish();
@@ -60,6 +63,8 @@ TEST(CorridorOptions, ReadsKeys) {
   EXPECT_EQ(o.polytope.initial_ellipsoid, InitialEllipsoid::kThin);
   EXPECT_TRUE(o.polytope.final_mvie);
   EXPECT_EQ(o.polytope.max_halfspaces, 12);
+  EXPECT_EQ(o.polytope.metric, SeparationMetric::kMvie);
+  EXPECT_EQ(o.polytope.inertia_powers, (std::vector<double>{0.5, 1.0}));
 }
 
 TEST(CorridorOptions, ErrorsNameFileKeyValueAndRule) {
@@ -83,6 +88,19 @@ TEST(CorridorOptions, ErrorsNameFileKeyValueAndRule) {
   e = load_error("polytope: {initial_ellipsoid: round}");
   EXPECT_NE(e.find("polytope.initial_ellipsoid"), std::string::npos) << e;
   EXPECT_NE(e.find("thin"), std::string::npos) << e;
+
+  e = load_error("polytope: {metric: john}");
+  EXPECT_NE(e.find("polytope.metric"), std::string::npos) << e;
+  EXPECT_NE(e.find("inertia"), std::string::npos) << e;
+
+  e = load_error("polytope: {inertia_powers: [0.5, 2.5]}");
+  EXPECT_NE(e.find("polytope.inertia_powers"), std::string::npos) << e;
+  EXPECT_NE(e.find("2.5"), std::string::npos) << e;
+  EXPECT_NE(e.find("[0, 2]"), std::string::npos) << e;
+
+  e = load_error("polytope: {inertia_powers: []}");
+  EXPECT_NE(e.find("polytope.inertia_powers"), std::string::npos) << e;
+  EXPECT_NE(e.find("1 to 8"), std::string::npos) << e;
 
   e = load_error("seed_length: 0.01");
   EXPECT_NE(e.find("'seed_length'"), std::string::npos) << e;
@@ -128,6 +146,7 @@ TEST(CorridorOptions, FiriReferenceIsTheClassicRun) {
   const PolytopeOptions f = PolytopeOptions::firi_reference(4);
   EXPECT_EQ(f.validate(), "");
   EXPECT_EQ(f.max_iterations, 4);
+  EXPECT_EQ(f.metric, SeparationMetric::kMvie);
   EXPECT_EQ(f.initial_ellipsoid, InitialEllipsoid::kThin);
   EXPECT_DOUBLE_EQ(f.convergence_tolerance, 0.0);
   EXPECT_TRUE(f.final_mvie);

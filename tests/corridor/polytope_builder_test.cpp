@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <random>
 
@@ -137,9 +138,15 @@ TEST(PolytopeBuilder, SeedInCollisionIsAClearError) {
   expect_valid(P, s, cloud, 0.3);
   // Near an end of the seed, off its axis: the metric-optimal plane would cut the seed
   // once shifted by r, so the normal is turned towards the seed (and the seed stays in).
+  // One round (the start ellipsoid's metric), so the counted round is that one.
   cloud = {{1.2, 0.31, 0.0}, {-0.2, -0.31, 0.05}};
-  ASSERT_TRUE(builder.build(cloud, {0, 0, 0}, {1, 0, 0}, &P, &s)) << s.message;
+  PolytopeOptions one_round;
+  one_round.max_iterations = 1;
+  PolytopeBuilder first{one_round};
+  ASSERT_TRUE(first.build(cloud, {0, 0, 0}, {1, 0, 0}, &P, &s)) << s.message;
   EXPECT_GE(s.halfspaces_blended, 1);
+  expect_valid(P, s, cloud, 0.3);
+  ASSERT_TRUE(builder.build(cloud, {0, 0, 0}, {1, 0, 0}, &P, &s)) << s.message;
   expect_valid(P, s, cloud, 0.3);
 }
 
@@ -329,6 +336,57 @@ TEST(PolytopeBuilder, ForestSeedsDefaultVolumeAtLeastFiriFourIterations) {
   }
   ASSERT_GE(n, 20);
   EXPECT_GE(v_fast, v_firi);
+}
+
+// Inputs of gust_bench_corridor (268k- and 128k-point forests, the seeds dumped by
+// --dump) on which the previous default (MVIE metric, 3 rounds) lost 12-15 % volume
+// against the 4-iteration FIRI run; per input, not on the mean.
+TEST(PolytopeBuilder, FormerLosersReachFiriFourVolumePerInput) {
+  struct Case {
+    uint64_t forest_seed;
+    size_t points;
+    Eigen::Vector3d s, e;
+  };
+  const Case cases[] = {
+      {13, 268000, {15.949163, 15.838291, 1.042080}, {16.488598, 14.997673, 0.993387}},  // was 0.857
+      {13, 268000, {24.026792, 25.372923, 1.303668}, {23.482765, 26.208646, 1.228821}},  // was 0.849
+      {13, 268000, {35.397129, 12.438932, 1.704378}, {35.887617, 13.294474, 1.538637}},  // was 0.879
+      {13, 268000, {11.102957, 2.780505, 1.221119}, {11.806469, 3.475362, 1.370262}},    // was 0.861
+      {12, 128000, {13.312584, 14.171689, 1.735606}, {12.546768, 13.559634, 1.538341}},  // was 0.878
+  };
+  PolytopeBuilder fast{PolytopeOptions{}};
+  PolytopeBuilder firi{PolytopeOptions::firi_reference(4)};
+  PolytopeOptions old_default;
+  old_default.metric = SeparationMetric::kMvie;
+  old_default.max_iterations = 3;
+  old_default.convergence_tolerance = 0.02;
+  PolytopeBuilder old{old_default};
+  uint64_t built_seed = 0;
+  std::vector<Eigen::Vector3d> cloud;
+  std::unique_ptr<PointGrid> grid;
+  std::vector<Eigen::Vector3d> local;
+  for (const Case& c : cases) {
+    if (c.forest_seed != built_seed) {
+      ForestOptions fo;
+      fo.seed = c.forest_seed;
+      fo.target_points = c.points;
+      cloud = make_forest(fo).points;
+      grid = std::make_unique<PointGrid>(cloud, 0.5);
+      built_seed = c.forest_seed;
+    }
+    Polytope a, b, o;
+    PolytopeSummary sa, sb, so;
+    ASSERT_TRUE(fast.build(*grid, c.s, c.e, &a, &sa)) << sa.message;
+    ASSERT_TRUE(firi.build(*grid, c.s, c.e, &b, &sb)) << sb.message;
+    ASSERT_TRUE(old.build(*grid, c.s, c.e, &o, &so)) << so.message;
+    local.clear();
+    grid->crop(c.s.cwiseMin(c.e) - Eigen::Vector3d(3, 3, 2), c.s.cwiseMax(c.e) + Eigen::Vector3d(3, 3, 2), &local);
+    expect_valid(a, sa, local, 0.3);
+    EXPECT_GE(a.volume_m3, b.volume_m3) << "seed " << c.s.transpose() << " -> " << c.e.transpose();
+    EXPECT_LT(o.volume_m3, 0.9 * b.volume_m3) << "no longer a former loser: " << c.s.transpose();
+    EXPECT_GE(sa.best_round, 1);
+    EXPECT_LE(sa.best_round, sa.iterations_used);
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "gust/corridor/polytope_builder.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -87,6 +88,45 @@ Ellipsoid seed_ellipsoid(const Eigen::Vector3d& s, const Eigen::Vector3d& e, dou
   out.center = 0.5 * (s + e);
   out.shape = m.llt().matrixL();
   return out;
+}
+
+// Inertia ellipsoid of a polyhedron: its centroid and sqrt(5 x covariance) of the uniform
+// distribution over it (an ellipsoid is its own inertia ellipsoid). False if degenerate.
+bool inertia_ellipsoid(const ConvexPolyhedron& poly, Ellipsoid* out) {
+  if (poly.empty()) return false;
+  const Eigen::Vector3d o = poly.faces().front().loop.front();
+  double vol = 0.0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  // Tetrahedra (o, fan triangle of every face); o is a vertex, so the signs agree.
+  for (const ConvexPolyhedron::Face& f : poly.faces())
+    for (size_t i = 1; i + 1 < f.loop.size(); ++i) {
+      const Eigen::Vector3d a = f.loop[0] - o, b = f.loop[i] - o, d = f.loop[i + 1] - o;
+      const double v = a.dot(b.cross(d)) / 6.0;
+      const Eigen::Vector3d sum3 = a + b + d;
+      vol += v;
+      first += (v / 4.0) * sum3;
+      second += (v / 20.0) * (a * a.transpose() + b * b.transpose() + d * d.transpose() + sum3 * sum3.transpose());
+    }
+  if (!(std::abs(vol) > 1e-12)) return false;
+  const Eigen::Vector3d mu = first / vol;
+  const Eigen::LLT<Eigen::Matrix3d> llt(5.0 * (second / vol - mu * mu.transpose()));
+  if (llt.info() != Eigen::Success) return false;
+  out->center = o + mu;
+  out->shape = llt.matrixL();
+  return out->shape.allFinite() && out->center.allFinite();
+}
+
+// e with its semi-axes raised to `power` (1: unchanged; < 1 rounder; 0: a unit ball). The
+// separation depends on the metric's shape, not its scale.
+Ellipsoid powered(const Ellipsoid& e, double power) {
+  if (power == 1.0) return e;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(e.shape * e.shape.transpose());
+  const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(1e-18).array().pow(power);
+  Ellipsoid out;
+  out.center = e.center;
+  out.shape = (es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose()).llt().matrixL();
+  return out.shape.allFinite() ? out : e;
 }
 
 std::string fmt(const char* f, double a, double b, double c, double d, double g) {
@@ -226,44 +266,98 @@ bool PolytopeBuilder::attempt(const Eigen::Vector3d& s, const Eigen::Vector3d& e
     const double rho = std::min(0.05, 0.5 * free);
     ell = seed_ellipsoid(s, e, 0.5 * seed_len + rho, rho);
   }
-  double prev_volume = ell.volume();
-
-  HalfspaceNormals A;
-  Eigen::VectorXd b;
-  bool last_is_mvie_of_result = false;
-  int round = 0;
+  const Eigen::Vector3d c = 0.5 * (s + e);
+  const double bound = (hi - lo).maxCoeff() + 1.0;
   sum.termination = PolytopeTermination::kIterationLimit;
-  for (round = 1; round <= options_.max_iterations; ++round) {
-    const auto ts = Clock::now();
-    sum.halfspaces_blended = separate(ell, s, e, margin);
-    const int m = static_cast<int>(normals_.size());
-    A.resize(m + 6, 3);
-    b.resize(m + 6);
-    for (int i = 0; i < m; ++i) {
-      A.row(i) = normals_[static_cast<size_t>(i)].transpose();
-      b(i) = offsets_[static_cast<size_t>(i)];
+  const bool ok = options_.metric == SeparationMetric::kInertia
+                      ? inertia_rounds(s, e, margin, c, bound, ell, out, summary)
+                      : mvie_rounds(s, e, margin, c, bound, ell, out, summary);
+  out->seed_start = s;
+  out->seed_end = e;
+  if (ok && options_.final_mvie && !sum.final_is_mvie) {
+    const auto tm = Clock::now();
+    Ellipsoid start = out->ellipsoid, next;
+    if (fit_inside(out->normals, out->offsets, 0.9, &start)) {
+      const MvieSummary ms = solve_mvie(out->normals, out->offsets, start, mvie_options_, &next);
+      ++sum.mvie_solves;
+      sum.mvie_newton_steps += ms.newton_steps;
+      if (ms.usable) {
+        out->ellipsoid = next;
+        sum.final_is_mvie = true;
+      }
     }
-    A.bottomRows(6) = box_normals_;
-    b.tail(6) = box_offsets_;
-    sum.separation_us += us_since(ts);
-    last_is_mvie_of_result = false;
-    if (round == options_.max_iterations && !options_.final_mvie) break;
+    sum.mvie_us += us_since(tm);
+  }
+  // Not the MVIE of the result: shrink it about its centre until it is inscribed.
+  if (ok && !sum.final_is_mvie && !fit_inside(out->normals, out->offsets, 1.0 - 1e-9, &out->ellipsoid)) {
+    out->ellipsoid.center = c;
+    out->ellipsoid.shape = 0.5 * std::max(0.0, out->slack(c)) * Eigen::Matrix3d::Identity();
+  }
+  const int kept = out->size();
+  sum.halfspaces = kept;
+  sum.volume_m3 = out->volume_m3;
+  sum.ellipsoid_volume_m3 = out->ellipsoid.volume();
+  sum.usable = ok && kept >= 4 && out->volume_m3 > 0;
+  sum.message = sum.usable ? std::string(to_string(sum.termination)) : "polytope collapsed (numerical failure)";
+  return sum.usable;
+}
 
+int PolytopeBuilder::separation_round(const Ellipsoid& metric, const Eigen::Vector3d& s, const Eigen::Vector3d& e,
+                                      double margin, PolytopeSummary* summary) {
+  const auto ts = Clock::now();
+  const int blended = separate(metric, s, e, margin);
+  const int m = static_cast<int>(normals_.size());
+  A_.resize(m + 6, 3);
+  b_.resize(m + 6);
+  for (int i = 0; i < m; ++i) {
+    A_.row(i) = normals_[static_cast<size_t>(i)].transpose();
+    b_(i) = offsets_[static_cast<size_t>(i)];
+  }
+  A_.bottomRows(6) = box_normals_;
+  b_.tail(6) = box_offsets_;
+  summary->separation_us += us_since(ts);
+  return blended;
+}
+
+void PolytopeBuilder::store_facets(const ConvexPolyhedron& poly, Polytope* out) const {
+  int kept = 0;
+  for (int i = 0; i < A_.rows(); ++i) kept += poly.facet()[static_cast<size_t>(i)] ? 1 : 0;
+  out->normals.resize(kept, 3);
+  out->offsets.resize(kept);
+  for (int i = 0, k = 0; i < A_.rows(); ++i)
+    if (poly.facet()[static_cast<size_t>(i)]) {
+      out->normals.row(k) = A_.row(i);
+      out->offsets(k) = b_(i);
+      ++k;
+    }
+}
+
+// Classic FIRI: separate in the metric of the last MVIE; only the last polytope is reduced.
+bool PolytopeBuilder::mvie_rounds(const Eigen::Vector3d& s, const Eigen::Vector3d& e, double margin,
+                                  const Eigen::Vector3d& c, double bound, Ellipsoid ell, Polytope* out,
+                                  PolytopeSummary* summary) {
+  PolytopeSummary& sum = *summary;
+  double prev_volume = ell.volume();
+  int round = 0;
+  for (round = 1; round <= options_.max_iterations; ++round) {
+    sum.halfspaces_blended = separation_round(ell, s, e, margin, summary);
+    sum.final_is_mvie = false;
+    if (round == options_.max_iterations && !options_.final_mvie) break;
     const auto tm = Clock::now();
     Ellipsoid start = ell;
-    if (!fit_inside(A, b, 0.9, &start)) {
+    if (!fit_inside(A_, b_, 0.9, &start)) {
       // The old centre is cut off: restart from a ball at the seed midpoint.
-      start.center = 0.5 * (s + e);
-      start.shape = 0.5 * std::max(1e-6, (b - A * start.center).minCoeff()) * Eigen::Matrix3d::Identity();
+      start.center = c;
+      start.shape = 0.5 * std::max(1e-6, (b_ - A_ * start.center).minCoeff()) * Eigen::Matrix3d::Identity();
     }
     Ellipsoid next;
-    const MvieSummary ms = solve_mvie(A, b, start, mvie_options_, &next);
+    const MvieSummary ms = solve_mvie(A_, b_, start, mvie_options_, &next);
     ++sum.mvie_solves;
     sum.mvie_newton_steps += ms.newton_steps;
     sum.mvie_us += us_since(tm);
     if (!ms.usable) next = start;
     ell = next;
-    last_is_mvie_of_result = true;
+    sum.final_is_mvie = ms.usable;
     const double vol = ell.volume();
     const bool small_growth = vol < prev_volume * (1.0 + options_.convergence_tolerance);
     prev_volume = vol;
@@ -273,36 +367,64 @@ bool PolytopeBuilder::attempt(const Eigen::Vector3d& s, const Eigen::Vector3d& e
     }
   }
   sum.iterations_used = std::min(round, options_.max_iterations);
-  sum.halfspaces_separating = static_cast<int>(b.size());
-
+  sum.best_round = sum.iterations_used;
+  sum.halfspaces_separating = static_cast<int>(b_.size());
   // Exact redundancy removal, in coordinates centred on the seed for conditioning.
   const auto tr = Clock::now();
-  const Eigen::Vector3d c = 0.5 * (s + e);
-  const Eigen::VectorXd b_local = b - A * c;
-  const double bound = (hi - lo).maxCoeff() + 1.0;
-  const ConvexPolyhedron poly = ConvexPolyhedron::from_halfspaces(A, b_local, bound);
-  int kept = 0;
-  for (int i = 0; i < A.rows(); ++i) kept += poly.facet()[static_cast<size_t>(i)] ? 1 : 0;
-  out->normals.resize(kept, 3);
-  out->offsets.resize(kept);
-  for (int i = 0, k = 0; i < A.rows(); ++i)
-    if (poly.facet()[static_cast<size_t>(i)]) {
-      out->normals.row(k) = A.row(i);
-      out->offsets(k) = b(i);
-      ++k;
-    }
+  const ConvexPolyhedron poly = ConvexPolyhedron::from_halfspaces(A_, b_ - A_ * c, bound);
+  store_facets(poly, out);
   out->volume_m3 = poly.volume();
-  sum.reduce_us += us_since(tr);
-  out->seed_start = s;
-  out->seed_end = e;
-  if (!last_is_mvie_of_result) fit_inside(out->normals, out->offsets, 1.0 - 1e-9, &ell);
   out->ellipsoid = ell;
-  sum.halfspaces = kept;
-  sum.volume_m3 = out->volume_m3;
-  sum.ellipsoid_volume_m3 = ell.volume();
-  sum.usable = kept >= 4 && out->volume_m3 > 0;
-  sum.message = sum.usable ? std::string(to_string(sum.termination)) : "polytope collapsed (numerical failure)";
-  return sum.usable;
+  sum.reduce_us += us_since(tr);
+  return true;
+}
+
+// Separate in the inertia metric of the largest polytope so far (axes raised to the current
+// power); a round that grows the volume by less than convergence_tolerance moves on to the
+// next power; stop when every power in turn has failed to grow it. Every round's polytope is
+// reduced exactly and the largest one is the result.
+bool PolytopeBuilder::inertia_rounds(const Eigen::Vector3d& s, const Eigen::Vector3d& e, double margin,
+                                     const Eigen::Vector3d& c, double bound, Ellipsoid ell, Polytope* out,
+                                     PolytopeSummary* summary) {
+  PolytopeSummary& sum = *summary;
+  const std::vector<double>& powers = options_.inertia_powers;
+  const int n_powers = static_cast<int>(powers.size());
+  double best = -1.0;
+  Ellipsoid best_inertia = ell;
+  int power = 0, stalled = 0, round = 0;
+  sum.metric_switches = 0;
+  for (round = 1; round <= options_.max_iterations; ++round) {
+    const int blended = separation_round(ell, s, e, margin, summary);
+    const auto tr = Clock::now();
+    const ConvexPolyhedron poly = ConvexPolyhedron::from_halfspaces(A_, b_ - A_ * c, bound);
+    const double volume = poly.volume();
+    const bool grew = volume > best * (1.0 + options_.convergence_tolerance);
+    if (volume > best) {
+      best = volume;
+      store_facets(poly, out);
+      out->volume_m3 = volume;
+      out->ellipsoid = ell;
+      sum.best_round = round;
+      sum.halfspaces_blended = blended;
+      sum.halfspaces_separating = static_cast<int>(b_.size());
+      if (inertia_ellipsoid(poly, &best_inertia)) best_inertia.center += c;
+    }
+    sum.reduce_us += us_since(tr);
+    if (!grew) {
+      if (++stalled >= n_powers) {
+        sum.termination = PolytopeTermination::kConverged;
+        break;
+      }
+      power = (power + 1) % n_powers;
+      ++sum.metric_switches;
+    } else {
+      stalled = 0;
+    }
+    ell = powered(best_inertia, powers[static_cast<size_t>(power)]);
+  }
+  sum.iterations_used = std::min(round, options_.max_iterations);
+  sum.final_is_mvie = false;
+  return best > 0;
 }
 
 int PolytopeBuilder::separate(const Ellipsoid& metric, const Eigen::Vector3d& s, const Eigen::Vector3d& e,

@@ -28,6 +28,10 @@ std::string PolytopeOptions::validate() const {
                      num(inflation_radius) + ")");
   if (max_halfspaces < 6 || max_halfspaces > 200)
     return bad("max_halfspaces", max_halfspaces, "in [6, 200] (the 6 box faces count)");
+  if (inertia_powers.empty() || inertia_powers.size() > 8)
+    return bad("inertia_powers", static_cast<double>(inertia_powers.size()), "1 to 8 values (count given)");
+  for (double p : inertia_powers)
+    if (!in(p, 0.0, 2.0)) return bad("inertia_powers", p, "in [0, 2] each");
   if (max_iterations < 1 || max_iterations > 50)
     return bad("max_iterations", max_iterations, "in [1, 50]");
   if (!(std::isfinite(convergence_tolerance) && convergence_tolerance >= 0 &&
@@ -43,6 +47,9 @@ PolytopeOptions PolytopeOptions::load(const ConfigNode& node) {
   o.box_half_extent = node.get<Eigen::Vector3d>("box_half_extent", o.box_half_extent);
   o.inflation_radius = node.get<double>("inflation_radius", o.inflation_radius);
   o.max_halfspaces = node.get<int>("max_halfspaces", o.max_halfspaces);
+  const std::string metric = node.get<std::string>("metric", "inertia", one_of({"inertia", "mvie"}));
+  o.metric = metric == "mvie" ? SeparationMetric::kMvie : SeparationMetric::kInertia;
+  o.inertia_powers = node.get<std::vector<double>>("inertia_powers", o.inertia_powers);
   o.max_iterations = node.get<int>("max_iterations", o.max_iterations);
   o.convergence_tolerance = node.get<double>("convergence_tolerance", o.convergence_tolerance);
   o.seed_margin = node.get<double>("seed_margin", o.seed_margin);
@@ -58,6 +65,7 @@ PolytopeOptions PolytopeOptions::load(const ConfigNode& node) {
 
 PolytopeOptions PolytopeOptions::firi_reference(int iterations) {
   PolytopeOptions o;
+  o.metric = SeparationMetric::kMvie;
   o.max_iterations = iterations;
   o.convergence_tolerance = 0.0;
   o.mvie_tolerance = 1e-4;

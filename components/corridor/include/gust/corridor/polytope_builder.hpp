@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "gust/corridor/convex_polyhedron.hpp"
 #include "gust/corridor/mvie.hpp"
 #include "gust/corridor/point_grid.hpp"
 #include "gust/corridor/polytope.hpp"
@@ -52,14 +53,17 @@ struct PolytopeSummary {
   bool usable = false;  // *out is a valid polytope containing the seed, free of obstacles
   int iterations_requested = 0;
   int iterations_used = 0;  // separation rounds done (last attempt)
+  int best_round = 0;       // the round whose polytope is the result
+  int metric_switches = 0;  // kInertia: rounds that moved on to the next inertia power
   int mvie_solves = 0;
   int mvie_newton_steps = 0;
   size_t points_in_box = 0;          // cropped points of the last attempt
   int halfspaces_separating = 0;     // before redundancy removal, box faces included
   int halfspaces = 0;                // in the result
-  int halfspaces_blended = 0;        // last round: normals turned towards the seed for its margin
+  int halfspaces_blended = 0;        // result's round: normals turned towards the seed for its margin
   int box_shrinks = 0;               // rebuilds with a smaller box to meet max_halfspaces
   bool cap_exceeded = false;         // more than max_halfspaces were needed for safety
+  bool final_is_mvie = false;        // Polytope::ellipsoid is the MVIE of the result
   double seed_clearance = 0.0;       // m, seed to nearest cropped point (inf if none)
   double seed_margin = 0.0;          // m, margin every halfspace keeps from the seed
   double volume_m3 = 0.0;            // of the result
@@ -91,6 +95,17 @@ class PolytopeBuilder {
   // Fills normals_/offsets_; returns how many normals were blended for the seed margin.
   int separate(const Ellipsoid& metric, const Eigen::Vector3d& s, const Eigen::Vector3d& e,
                double margin);
+  // separate() then A_, b_ = its halfspaces followed by the 6 box faces. Returns the
+  // blended count.
+  int separation_round(const Ellipsoid& metric, const Eigen::Vector3d& s, const Eigen::Vector3d& e,
+                        double margin, PolytopeSummary* summary);
+  void store_facets(const ConvexPolyhedron& poly, Polytope* out) const;
+  // The rounds for options_.metric; `start` is E0, c the seed midpoint, bound the half edge
+  // of the cube the reduction starts from. Fill out (volume, facets, an ellipsoid).
+  bool mvie_rounds(const Eigen::Vector3d& s, const Eigen::Vector3d& e, double margin, const Eigen::Vector3d& c,
+                   double bound, Ellipsoid start, Polytope* out, PolytopeSummary* summary);
+  bool inertia_rounds(const Eigen::Vector3d& s, const Eigen::Vector3d& e, double margin, const Eigen::Vector3d& c,
+                      double bound, Ellipsoid start, Polytope* out, PolytopeSummary* summary);
 
   PolytopeOptions options_;
   MvieOptions mvie_options_;
@@ -102,6 +117,8 @@ class PolytopeBuilder {
   std::vector<double> offsets_;
   HalfspaceNormals box_normals_;
   Eigen::VectorXd box_offsets_;
+  HalfspaceNormals A_;  // the current round's halfspaces, box faces last
+  Eigen::VectorXd b_;
 };
 
 }  // namespace gust::corridor

@@ -5,8 +5,10 @@
 //     box_half_extent: [2, 2, 1]    # m
 //     inflation_radius: 0.3         # m
 //     max_halfspaces: 30
-//     max_iterations: 3
-//     convergence_tolerance: 0.02
+//     metric: inertia               # or "mvie" (classic FIRI)
+//     inertia_powers: [0.75, 0.5, 1.0]
+//     max_iterations: 12
+//     convergence_tolerance: 0.005
 //     seed_margin: 0.02             # m
 //     mvie_tolerance: 0.01
 //     initial_ellipsoid: clearance  # or "thin"
@@ -20,6 +22,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 namespace gust {
 class ConfigNode;
@@ -35,6 +38,17 @@ namespace gust::corridor {
 //    classic FIRI start; used by the 4-iteration reference run.
 enum class InitialEllipsoid { kClearance, kThin };
 
+// The ellipsoid whose metric steers each separation round after the first.
+//  kInertia: the inertia ellipsoid (centroid; semi-axes sqrt(5 x covariance)) of the
+//    largest polytope found so far, its semi-axes raised to the current power of
+//    inertia_powers. A round costs one separation and one exact reduction, no MVIE solve;
+//    every round's polytope is measured and the largest is the result, so more rounds never
+//    lose volume. The inertia ellipsoid follows the polytope's extent (the MVIE is pinned by
+//    its narrowest part), and a power < 1 rounds it, which places the halfspaces of far
+//    points less obliquely; cycling the power on a stall leaves a poor fixed point.
+//  kMvie: classic FIRI, the maximum-volume inscribed ellipsoid of the last polytope.
+enum class SeparationMetric { kInertia, kMvie };
+
 struct PolytopeOptions {
   // m, half extents (x, y, z, world axes) of the local box: obstacle points are cropped to
   // AABB(seed) grown by this, and the polytope lies inside that box shrunk by
@@ -47,12 +61,19 @@ struct PolytopeOptions {
   // Cap on halfspaces of the result, local-box faces included. Key `max_halfspaces`,
   // in [6, 200]. Exceeded only when safety needs it (summary.cap_exceeded).
   int max_halfspaces = 30;
-  // Separation rounds (each but the last followed by an MVIE). Key `max_iterations`,
-  // in [1, 50].
-  int max_iterations = 3;
-  // Stop when the MVIE volume grows by less than this fraction. Key
-  // `convergence_tolerance`, in [0, 1).
-  double convergence_tolerance = 0.02;
+  // Key `metric`: "inertia" | "mvie".
+  SeparationMetric metric = SeparationMetric::kInertia;
+  // kInertia: powers applied in turn to the inertia ellipsoid's semi-axes; the next one is
+  // taken when a round does not grow the volume. Key `inertia_powers`, 1 to 8 values, each
+  // in [0, 2].
+  std::vector<double> inertia_powers{0.75, 0.5, 1.0};
+  // Separation rounds (kMvie: each but the last followed by an MVIE). Key
+  // `max_iterations`, in [1, 50].
+  int max_iterations = 12;
+  // kMvie: stop when the MVIE volume grows by less than this fraction. kInertia: a round
+  // that grows the polytope volume by less than this fraction is a stall; stop after one
+  // stall per power in a row. Key `convergence_tolerance`, in [0, 1).
+  double convergence_tolerance = 0.005;
   // m, every halfspace keeps the seed segment at least min(seed_margin, half the free
   // clearance) inside. Key `seed_margin`, in [0.001, 1] (> 0: the MVIE needs an interior).
   double seed_margin = 0.02;
@@ -72,8 +93,8 @@ struct PolytopeOptions {
   // Reads the keys above (all optional); throws gust::ConfigError naming the file, key,
   // value and rule on a bad value or a failed validate().
   static PolytopeOptions load(const ConfigNode& node);
-  // The reference configuration the bench and tests compare with: classic FIRI, `iterations`
-  // rounds, thin start, no early stop, tight MVIE, final MVIE solved.
+  // The reference configuration the bench and tests compare with: classic FIRI (kMvie),
+  // `iterations` rounds, thin start, no early stop, tight MVIE, final MVIE solved.
   static PolytopeOptions firi_reference(int iterations = 4);
 };
 
