@@ -72,10 +72,12 @@ void ConvexPolyhedron::clip(const Eigen::Vector3d& a, double b, int halfspace) {
     faces_.clear();
     return;
   }
-  std::vector<Eigen::Vector3d> cap;
-  std::vector<Face> out;
-  out.reserve(faces_.size() + 1);
-  std::vector<double> s;
+  // Scratch reused across calls (one polyhedron is clipped many times per build): the
+  // faces are cut in place, so a clip allocates only the new cap's loop.
+  thread_local std::vector<Eigen::Vector3d> cap, loop;
+  thread_local std::vector<double> s;
+  thread_local std::vector<std::pair<double, Eigen::Vector3d>> ang;
+  cap.clear();
   for (Face& f : faces_) {
     const size_t n = f.loop.size();
     s.resize(n);
@@ -87,51 +89,51 @@ void ConvexPolyhedron::clip(const Eigen::Vector3d& a, double b, int halfspace) {
     if (!any_out) {
       for (size_t k = 0; k < n; ++k)
         if (s[k] >= -kOnPlane) cap.push_back(f.loop[k]);
-      out.push_back(std::move(f));
       continue;
     }
-    Face g{f.halfspace, {}};
+    loop.clear();
     for (size_t k = 0; k < n; ++k) {
       const size_t j = (k + 1) % n;
       const bool in_k = s[k] <= kOnPlane;
       if (in_k) {
-        g.loop.push_back(f.loop[k]);
+        loop.push_back(f.loop[k]);
         if (s[k] >= -kOnPlane) cap.push_back(f.loop[k]);
       }
       if ((s[k] < -kOnPlane && s[j] > kOnPlane) || (s[k] > kOnPlane && s[j] < -kOnPlane)) {
         const double t = s[k] / (s[k] - s[j]);
         const Eigen::Vector3d q = f.loop[k] + t * (f.loop[j] - f.loop[k]);
-        g.loop.push_back(q);
+        loop.push_back(q);
         cap.push_back(q);
       }
     }
-    if (g.loop.size() >= 3) out.push_back(std::move(g));
+    f.loop.swap(loop);  // the old loop's storage becomes the next scratch
   }
+  faces_.erase(std::remove_if(faces_.begin(), faces_.end(), [](const Face& f) { return f.loop.size() < 3; }),
+               faces_.end());
   // Cap polygon: unique points on the plane, ordered by angle around their centroid.
-  std::vector<Eigen::Vector3d> uniq;
+  size_t n_uniq = 0;
   for (const Eigen::Vector3d& p : cap) {
     bool dup = false;
-    for (const Eigen::Vector3d& q : uniq) dup |= (p - q).squaredNorm() < kSameVertex * kSameVertex;
-    if (!dup) uniq.push_back(p);
+    for (size_t q = 0; q < n_uniq && !dup; ++q) dup = (p - cap[q]).squaredNorm() < kSameVertex * kSameVertex;
+    if (!dup) cap[n_uniq++] = p;
   }
-  if (uniq.size() >= 3) {
+  cap.resize(n_uniq);
+  if (cap.size() >= 3) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& p : uniq) c += p;
-    c /= static_cast<double>(uniq.size());
+    for (const Eigen::Vector3d& p : cap) c += p;
+    c /= static_cast<double>(cap.size());
     const Eigen::Vector3d helper =
         std::abs(a.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
     const Eigen::Vector3d u = a.cross(helper).normalized();
     const Eigen::Vector3d w = a.cross(u);  // u x w = a: increasing angle is CCW from outside
-    std::vector<std::pair<double, Eigen::Vector3d>> ang;
-    ang.reserve(uniq.size());
-    for (const Eigen::Vector3d& p : uniq) ang.emplace_back(std::atan2((p - c).dot(w), (p - c).dot(u)), p);
+    ang.clear();
+    for (const Eigen::Vector3d& p : cap) ang.emplace_back(std::atan2((p - c).dot(w), (p - c).dot(u)), p);
     std::sort(ang.begin(), ang.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
     Face capf{halfspace, {}};
     capf.loop.reserve(ang.size());
     for (const auto& e : ang) capf.loop.push_back(e.second);
-    out.push_back(std::move(capf));
+    faces_.push_back(std::move(capf));
   }
-  faces_ = std::move(out);
 }
 
 bool ConvexPolyhedron::bounded() const {

@@ -303,18 +303,21 @@ bool PolytopeBuilder::attempt(const Eigen::Vector3d& s, const Eigen::Vector3d& e
 }
 
 int PolytopeBuilder::separation_round(const Ellipsoid& metric, const Eigen::Vector3d& s, const Eigen::Vector3d& e,
-                                      double margin, PolytopeSummary* summary) {
+                                      double margin, bool box_first, PolytopeSummary* summary) {
   const auto ts = Clock::now();
   const int blended = separate(metric, s, e, margin);
   const int m = static_cast<int>(normals_.size());
   A_.resize(m + 6, 3);
   b_.resize(m + 6);
+  // Box faces first for the reduction (the clipping then starts from the box, not a large
+  // cube), last for the MVIE path (the reference run keeps its historic row order).
+  const int first = box_first ? 6 : 0;
   for (int i = 0; i < m; ++i) {
-    A_.row(i) = normals_[static_cast<size_t>(i)].transpose();
-    b_(i) = offsets_[static_cast<size_t>(i)];
+    A_.row(first + i) = normals_[static_cast<size_t>(i)].transpose();
+    b_(first + i) = offsets_[static_cast<size_t>(i)];
   }
-  A_.bottomRows(6) = box_normals_;
-  b_.tail(6) = box_offsets_;
+  A_.middleRows(box_first ? 0 : m, 6) = box_normals_;
+  b_.segment(box_first ? 0 : m, 6) = box_offsets_;
   summary->separation_us += us_since(ts);
   return blended;
 }
@@ -340,7 +343,7 @@ bool PolytopeBuilder::mvie_rounds(const Eigen::Vector3d& s, const Eigen::Vector3
   double prev_volume = ell.volume();
   int round = 0;
   for (round = 1; round <= options_.max_iterations; ++round) {
-    sum.halfspaces_blended = separation_round(ell, s, e, margin, summary);
+    sum.halfspaces_blended = separation_round(ell, s, e, margin, false, summary);
     sum.final_is_mvie = false;
     if (round == options_.max_iterations && !options_.final_mvie) break;
     const auto tm = Clock::now();
@@ -394,7 +397,7 @@ bool PolytopeBuilder::inertia_rounds(const Eigen::Vector3d& s, const Eigen::Vect
   int power = 0, stalled = 0, round = 0;
   sum.metric_switches = 0;
   for (round = 1; round <= options_.max_iterations; ++round) {
-    const int blended = separation_round(ell, s, e, margin, summary);
+    const int blended = separation_round(ell, s, e, margin, true, summary);
     const auto tr = Clock::now();
     const ConvexPolyhedron poly = ConvexPolyhedron::from_halfspaces(A_, b_ - A_ * c, bound);
     const double volume = poly.volume();

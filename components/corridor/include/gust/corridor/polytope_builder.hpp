@@ -95,10 +95,10 @@ class PolytopeBuilder {
   // Fills normals_/offsets_; returns how many normals were blended for the seed margin.
   int separate(const Ellipsoid& metric, const Eigen::Vector3d& s, const Eigen::Vector3d& e,
                double margin);
-  // separate() then A_, b_ = its halfspaces followed by the 6 box faces. Returns the
-  // blended count.
+  // separate() then A_, b_ = its halfspaces and the 6 box faces (first or last). Returns
+  // the blended count.
   int separation_round(const Ellipsoid& metric, const Eigen::Vector3d& s, const Eigen::Vector3d& e,
-                        double margin, PolytopeSummary* summary);
+                       double margin, bool box_first, PolytopeSummary* summary);
   void store_facets(const ConvexPolyhedron& poly, Polytope* out) const;
   // The rounds for options_.metric; `start` is E0, c the seed midpoint, bound the half edge
   // of the cube the reduction starts from. Fill out (volume, facets, an ellipsoid).
@@ -117,7 +117,7 @@ class PolytopeBuilder {
   std::vector<double> offsets_;
   HalfspaceNormals box_normals_;
   Eigen::VectorXd box_offsets_;
-  HalfspaceNormals A_;  // the current round's halfspaces, box faces last
+  HalfspaceNormals A_;  // the current round's halfspaces and box faces
   Eigen::VectorXd b_;
 };
 
