@@ -2,7 +2,7 @@
 //   gust_topic list                       topics and types seen on the domain
 //   gust_topic echo imu [--count N]       samples as YAML documents
 //   gust_topic hz imu                     receive rate
-//   gust_topic pub goal '{x: 10, y: 0, z: 1.2}' [--rate HZ --count N]
+//   gust_topic pub goal '{x: 10, y: 0, z: 1.2}' [--rate HZ --count N] [--keep]
 // Relative topic names take the vehicle namespace (--vehicle, default uav1).
 #include <yaml-cpp/yaml.h>
 
@@ -33,6 +33,7 @@ struct Args {
   double window_s = 2.0;
   int max_items = 16;
   double wait_s = 3.0;
+  bool keep = false;     // pub: stay up after publishing (latched samples reach late joiners)
 };
 
 // The type of a topic: the catalog for the system's own topics, else discovery.
@@ -149,6 +150,11 @@ int cmd_pub(DdsBus& bus, const Args& a, const std::atomic<bool>& stop) {
     });
     spin_until(bus, stop, a.timeout_s, [&] { return a.count > 0 && sent >= a.count; });
   }
+  if (a.keep) {
+    std::cout << "published " << sent << " sample(s) on " << bus.resolve(a.topic) << "; keeping it until stopped"
+              << std::endl;
+    spin_until(bus, stop, 0, [] { return false; });
+  }
   // Linger so reliable samples are acknowledged before the writer goes away.
   const auto linger = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
   while (!stop && std::chrono::steady_clock::now() < linger) bus.spin_once(20 * gust::kNsPerMs);
@@ -186,6 +192,9 @@ int main(int argc, char** argv) {
   pub->add_option("--rate", a.rate_hz, "repeat at this rate in Hz (0 = once)");
   pub->add_option("--count", a.count, "with --rate: stop after N samples (0 = until Ctrl-C)");
   pub->add_option("--timeout", a.timeout_s, "fail after S seconds (0 = none)");
+  pub->add_flag("--keep", a.keep,
+                "stay up after publishing until Ctrl-C, so a latched sample (goal) also reaches subscribers that "
+                "join later, e.g. a restarted process");
 
   for (auto* c : {echo, hz, pub})
     c->add_option("--wait", a.wait_s, "seconds to wait for discovery / a subscriber")->capture_default_str();

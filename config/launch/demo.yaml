@@ -1,43 +1,69 @@
-# The whole stack as separate processes over Fast DDS, in real time (scripts/demo).
+# The whole stack as separate processes over Fast DDS, in real time (scripts/demo):
+#   build/apps/gust_launch config/launch/demo.yaml [--domain N] [--log-dir DIR] [--set ...]
 # gust_launch starts every process with `--domain <domain> --dds-profile <dds_profile>`
-# appended to its args, prefixes its log lines with its name, restarts it per `restart`,
-# forwards SIGINT and stops all cleanly. Paths are relative to the repository root.
+# added to its args (after them, or before them with dds_args: prepend), prefixes its log
+# lines with its name, restarts it per `restart`, forwards SIGINT and stops all cleanly.
+# Paths are relative to the repository root (the processes' working directory).
+# The schema: components/launch/include/gust/launch/launch_config.hpp.
+#
+# Process names are a contract: docker/compose.yaml has one service per process here.
 name: demo
 domain: 100
 dds_profile: config/dds/local.xml
+stop_timeout_s: 5
 processes:
   - name: mapping
     app: gust_mapping
     args: [--config, config/mapping.yaml]
     restart: on-failure      # never | on-failure | always
+    max_restarts: 3
     required: true
   - name: force_estimator
     app: gust_force_estimator
     args: [--config, config/force_estimator.yaml]
     restart: on-failure
+    max_restarts: 3
     required: true
   - name: frontend
     app: gust_frontend
     args: [--config, config/frontend.yaml]
     restart: on-failure
+    max_restarts: 3
+    restart_delay_s: 0.5
     required: true
   - name: corridor
     app: gust_corridor
     args: [--config, config/corridor.yaml]
     restart: on-failure
+    max_restarts: 3
     required: true
   - name: nmpc
     app: gust_nmpc
     args: [--config, config/nmpc.yaml]
     restart: on-failure
+    max_restarts: 3
     required: true
   - name: record
     app: gust_record
     args: [-o, build/demo-logs/demo.gustbag, --overwrite]
     restart: never
     required: false
+  # The simulator flies the scenario in real time once the components are up; when it
+  # ends (goal reached, collision, time limit) it prints its JSON summary and everything
+  # stops, the launch exiting with the sim's code.
   - name: sim
     app: gust_sim
     args: [--scenario, config/scenarios/wind_corridor.yaml, --json]
     restart: never
     required: true
+    ends_launch: true
+    start_delay_s: 2
+  # The scenario's goal, kept published (latched) so a restarted frontend gets it again.
+  - name: goal
+    app: gust_topic
+    args: [pub, goal, '{id: 1, x: 18, y: 0, z: 1.2}', --wait, 15, --keep]
+    dds_args: prepend        # gust_topic takes the DDS options before its subcommand
+    restart: on-failure
+    max_restarts: 3
+    required: true
+    start_delay_s: 3
