@@ -166,7 +166,8 @@ struct Figures {
 //   --no-direct     skip the OccupancyViewChecker subset
 //   --slowest N     print the N searches with the most CPU time
 //   --set KEY=VALUE override a numeric search option (position_resolution, heuristic_weight,
-//                   shot_distance, collision_substeps, tau, time_weight)
+//                   shot_distance, collision_substeps, tau, time_weight,
+//                   guide_after_expansions, guide_weight)
 // Under `valgrind --tool=callgrind --instr-atstart=no` only the searches are instrumented.
 struct Args {
   double budget_ms = 0.0;
@@ -186,6 +187,8 @@ bool set_option(SearchOptions* o, const std::string& kv) {
   else if (key == "collision_substeps") o->collision_substeps = static_cast<int>(v);
   else if (key == "tau") o->tau = v;
   else if (key == "time_weight") o->time_weight = v;
+  else if (key == "guide_after_expansions") o->guide_after_expansions = static_cast<int>(v);
+  else if (key == "guide_weight") o->guide_weight = v;
   else return false;
   return true;
 }

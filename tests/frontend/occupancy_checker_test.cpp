@@ -90,6 +90,82 @@ TEST(InflatedViewChecker, AnswersExactlyLikeTheView) {
   EXPECT_THROW(InflatedViewChecker(make_map(3).view, -1.0), std::invalid_argument);
 }
 
+TEST(InflatedViewChecker, GuideGridMarksWhatIsClearlyFreeAndNotTheTrunks) {
+  const ForestMap m = make_map(7);
+  const InflatedViewChecker fast(m.view, 0.3);
+  const GuideGrid* g = fast.guide_grid();
+  ASSERT_NE(g, nullptr);
+  EXPECT_DOUBLE_EQ(g->cell, 0.2);
+  EXPECT_DOUBLE_EQ(g->radius, 0.3);
+  EXPECT_EQ(g->dims[0], 40);
+  EXPECT_EQ(g->dims[2], 20);
+  ASSERT_EQ(g->passable.size(), 40u * 40u * 20u);
+  const auto cell_of = [&](const Eigen::Vector3d& p) {
+    std::array<int, 3> c;
+    for (int a = 0; a < 3; ++a) c[static_cast<size_t>(a)] = static_cast<int>(std::floor((p[a] - g->min[a]) / g->cell));
+    return g->passable[static_cast<size_t>(c[0] + g->dims[0] * (c[1] + g->dims[1] * c[2]))];
+  };
+  // Free with the label cell's diagonal (0.087 m) to spare: its label cell is free, so its
+  // guide cell is passable. A trunk's axis (inside the hollow trunk, within 0.3 m of its
+  // wall) is not.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(-3.6, 3.6), uz(0.0, 3.2);
+  int clear = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d p(ux(rng), ux(rng), uz(rng));
+    if (!brute_free(m, p, 0.39)) continue;
+    ++clear;
+    ASSERT_TRUE(cell_of(p)) << p.transpose();
+  }
+  EXPECT_GT(clear, 2000);
+  for (const auto& t : m.trees) {
+    if (t.radius < 0.3) {
+      EXPECT_FALSE(cell_of({t.center.x(), t.center.y(), 1.5})) << t.center.transpose();
+    }
+  }
+  // Off with the labels (a radius of hundreds of voxels).
+  EXPECT_EQ(InflatedViewChecker(m.view, 30.0).guide_grid(), nullptr);
+}
+
+TEST(InflatedViewChecker, GuideSteersASearchOutOfAPocket) {
+  // A wall of trunks between start and goal with wings toward the start: a pocket the
+  // heuristic alone fills before it goes around.
+  std::vector<test_worlds::Tree> trees;
+  for (double y = -2.0; y <= 2.01; y += 0.3) trees.push_back({{0.5, y}, 0.2, 4.0});
+  for (double x = -1.3; x < 0.5; x += 0.3) {
+    trees.push_back({{x, -2.0}, 0.2, 4.0});
+    trees.push_back({{x, 2.0}, 0.2, 4.0});
+  }
+  std::string error;
+  const auto view = test_worlds::forest_view(trees, {0, 0, 1.5}, {4, 4, 2}, 0.1, true, &error);
+  ASSERT_TRUE(view) << error;
+  const InflatedViewChecker checker(*view, 0.3);
+  SearchProblem p;
+  p.start_p = {-1.0, 0.0, 1.5};
+  p.goal_p = {2.5, 0.0, 1.5};
+  ASSERT_TRUE(checker.is_free(p.start_p, 0.3) && checker.is_free(p.goal_p, 0.3));
+  const auto run = [&](int guide_after, SearchResult* path) {
+    SearchOptions o;
+    o.guide_after_expansions = guide_after;
+    o.time_budget_ms = 1e5;  // expansions decide, not the clock
+    KinodynamicAstar astar(o);
+    return astar.search(p, checker, path);
+  };
+  SearchResult guided_path, plain_path;
+  const SearchSummary guided = run(100, &guided_path);
+  const SearchSummary plain = run(0, &plain_path);
+  ASSERT_EQ(guided.status, SearchStatus::kSuccess) << guided.brief();
+  ASSERT_EQ(plain.status, SearchStatus::kSuccess) << plain.brief();
+  EXPECT_TRUE(guided.guided);
+  EXPECT_FALSE(plain.guided);
+  EXPECT_GT(guided.expanded_nodes, 100);
+  EXPECT_LT(2 * guided.expanded_nodes, plain.expanded_nodes) << guided.brief() << " vs " << plain.brief();
+  // The guide only orders the search: the path is checked like any other.
+  const OccupancyViewChecker exact(*view);
+  for (double t = 0; t <= guided_path.duration(); t += 0.02)
+    ASSERT_TRUE(exact.is_free(guided_path.sample(t).p, 0.24)) << t;
+}
+
 TEST(InflatedViewChecker, FollowsAConservativeUnknownPolicy) {
   // Unknown inside the window occupied (the hollow trunks become solid); outside free.
   test_worlds::ForestSpec spec;

@@ -32,6 +32,8 @@ TEST(SearchOptions, DefaultsAreTheReleasedValuesAndValid) {
   EXPECT_DOUBLE_EQ(o.horizon, 7.5);
   EXPECT_DOUBLE_EQ(o.position_resolution, 0.1);
   EXPECT_EQ(o.collision_substeps, 15);
+  EXPECT_EQ(o.guide_after_expansions, 100);
+  EXPECT_DOUBLE_EQ(o.guide_weight, 4.0);
 }
 
 TEST(SearchOptions, ValidateNamesTheFieldTheValueAndTheRule) {
@@ -56,12 +58,19 @@ TEST(SearchOptions, ValidateNamesTheFieldTheValueAndTheRule) {
   o = SearchOptions{};
   o.max_expansions = 0;
   EXPECT_EQ(o.validate(), "max_expansions = 0: must be >= 1");
+  o = SearchOptions{};
+  o.guide_after_expansions = -1;
+  EXPECT_EQ(o.validate(), "guide_after_expansions = -1: must be >= 0 (0: off)");
+  o = SearchOptions{};
+  o.guide_weight = 0;
+  EXPECT_EQ(o.validate(), "guide_weight = 0: must be > 0");
 }
 
 TEST(SearchOptions, LoadsStrictlyFromYaml) {
   const ConfigNode root = ConfigNode::load_string(
       "search:\n  tau: 0.4\n  input_levels: [-2, 0, 2]\n  horizon: 6.0\n"
-      "  force_balance_level: false\n  max_expansions: 500\n",
+      "  force_balance_level: false\n  max_expansions: 500\n  guide_after_expansions: 0\n"
+      "  guide_weight: 2.5\n",
       "frontend.yaml");
   const SearchOptions o = SearchOptions::load(root.child("search"));
   root.finish();
@@ -70,6 +79,8 @@ TEST(SearchOptions, LoadsStrictlyFromYaml) {
   EXPECT_DOUBLE_EQ(o.horizon, 6.0);
   EXPECT_FALSE(o.force_balance_level);
   EXPECT_EQ(o.max_expansions, 500);
+  EXPECT_EQ(o.guide_after_expansions, 0);
+  EXPECT_DOUBLE_EQ(o.guide_weight, 2.5);
   EXPECT_DOUBLE_EQ(o.max_vel, 2.0);  // untouched keys keep their defaults
 }
 

@@ -155,6 +155,32 @@ TEST_F(Fsm, ForceBeyondTheBoundTriggersAReplanFromThePrediction) {
   }
 }
 
+// A 0.5 m/s^2 wind read as 0.5 +- 0.06: the accepted force turns on once and stays on
+// (hysteresis), so one replan, not one per crossing of the band edge.
+TEST_F(Fsm, ForceFlickeringAtTheDeadBandEdgeReplansOnce) {
+  to_execute();
+  int replans = 0;
+  for (int i = 0; i < 60; ++i) {
+    in.force_valid = true;
+    in.force = {0, i % 2 ? 0.44 : 0.56, 0};
+    at({0.2 + 0.01 * i, 0, 1});
+    tick();
+    if (last.transition && last.transition->to == S::kReplan) {
+      ++replans;
+      EXPECT_EQ(last.transition->reason, R::kForceChanged);
+      succeed({5, 0, 1});
+    }
+  }
+  EXPECT_EQ(replans, 1);
+  EXPECT_EQ(fsm.accepted_force(), Eigen::Vector3d(0, 0.44, 0));
+  // Well below the release (0.5 - 0.25): off again, and the 0.44 path force changed by
+  // 0.44 <= 0.5: no replan for that.
+  in.force_valid = true;
+  in.force = {0, 0.1, 0};
+  tick();
+  EXPECT_EQ(fsm.accepted_force(), Eigen::Vector3d::Zero());
+}
+
 TEST_F(Fsm, ReplanFallsBackToOdometryWithoutAPrediction) {
   to_execute();
   in.prediction_valid = false;
@@ -412,6 +438,9 @@ TEST(ReplanOptions, ValidateAndLoadStrictly) {
   EXPECT_EQ(o.validate(), "");
   o.force_jump_stop = 0.3;
   EXPECT_EQ(o.validate(), "force_jump_stop = 0.3: must be > force_replan_threshold (0.5) m/s^2");
+  o = ReplanOptions{};
+  o.force_dead_band_hysteresis = 0.6;
+  EXPECT_EQ(o.validate(), "force_dead_band_hysteresis = 0.6: must be in [0, force_dead_band (0.5)] m/s^2");
   o = ReplanOptions{};
   o.max_plan_failures = 0;
   EXPECT_EQ(o.validate(), "max_plan_failures = 0: must be >= 1");

@@ -226,7 +226,84 @@ double KinodynamicAstar::heuristic(const Eigen::Vector3d& p, const Eigen::Vector
                                    double* time) const {
   const Connection c = optimal_connection(p, v, goal_p_, goal_v_, force_, options_.time_weight);
   *time = c.duration;
-  return c.cost;
+  return guide_ ? c.cost + guide_penalty(p) : c.cost;
+}
+
+namespace {
+constexpr double kGuideCutOff = 1e6;  // added to h beyond the guide's reach: tried last
+bool guide_cell(const GuideGrid& g, const Eigen::Vector3d& p, std::array<int, 3>* c) {
+  for (int a = 0; a < 3; ++a) {
+    const double t = (p[a] - g.min[a]) * (1.0 / g.cell);
+    if (!(t >= 0) || !(t < g.dims[static_cast<size_t>(a)])) return false;
+    (*c)[static_cast<size_t>(a)] = static_cast<int>(t);
+  }
+  return true;
+}
+}  // namespace
+
+double KinodynamicAstar::guide_penalty(const Eigen::Vector3d& p) const {
+  std::array<int, 3> c;
+  if (!guide_ || !guide_cell(*guide_, p, &c)) return 0.0;
+  const auto& d = guide_->dims;
+  const uint16_t steps = guide_steps_[static_cast<size_t>(c[0] + d[0] * (c[1] + d[1] * c[2]))];
+  if (steps == kGuideUnreached) return kGuideCutOff;
+  const int straight = std::abs(c[0] - guide_goal_[0]) + std::abs(c[1] - guide_goal_[1]) +
+                       std::abs(c[2] - guide_goal_[2]);
+  return guide_scale_ * guide_->cell * std::max(0, steps - straight);
+}
+
+bool KinodynamicAstar::activate_guide(const CollisionChecker& checker) {
+  const GuideGrid* g = checker.guide_grid();
+  if (!g || g->radius != options_.inflation_radius || g->passable.empty()) return false;
+  const auto& d = g->dims;
+  if (!guide_cell(*g, goal_p_, &guide_goal_)) return false;
+  const size_t n = g->passable.size();
+  const auto index = [&](int x, int y, int z) { return static_cast<size_t>(x + d[0] * (y + d[1] * z)); };
+  const size_t goal = index(guide_goal_[0], guide_goal_[1], guide_goal_[2]);
+  if (!g->passable[goal]) return false;  // cannot happen for a free goal; be safe
+  guide_steps_.assign(n, kGuideUnreached);
+  guide_queue_.clear();
+  guide_queue_.push_back({guide_goal_[0], guide_goal_[1], guide_goal_[2]});
+  guide_steps_[goal] = 0;
+  // Breadth first until a little beyond the start's distance: the search lives there.
+  std::array<int, 3> start_cell;
+  const bool start_in = guide_cell(*g, origin_, &start_cell);
+  const size_t start = start_in ? index(start_cell[0], start_cell[1], start_cell[2]) : n;
+  int limit = kGuideUnreached - 1;
+  for (size_t head = 0; head < guide_queue_.size(); ++head) {
+    const std::array<int, 3> c = guide_queue_[head];
+    const size_t i = index(c[0], c[1], c[2]);
+    const int steps = guide_steps_[i];
+    if (steps >= limit) break;
+    if (i == start) limit = std::min(limit, steps + steps / 2 + 10);
+    const uint16_t next = static_cast<uint16_t>(steps + 1);
+    const auto visit = [&](int x, int y, int z) {
+      const size_t j = index(x, y, z);
+      if (!g->passable[j] || guide_steps_[j] != kGuideUnreached) return;
+      guide_steps_[j] = next;
+      if (j == start) limit = std::min(limit, next + next / 2 + 10);
+      guide_queue_.push_back({x, y, z});
+    };
+    if (c[0] > 0) visit(c[0] - 1, c[1], c[2]);
+    if (c[0] + 1 < d[0]) visit(c[0] + 1, c[1], c[2]);
+    if (c[1] > 0) visit(c[0], c[1] - 1, c[2]);
+    if (c[1] + 1 < d[1]) visit(c[0], c[1] + 1, c[2]);
+    if (c[2] > 0) visit(c[0], c[1], c[2] - 1);
+    if (c[2] + 1 < d[2]) visit(c[0], c[1], c[2] + 1);
+  }
+  guide_ = g;
+  guide_scale_ = options_.guide_weight * options_.time_weight / options_.max_vel;
+  // Re-key the open list: h_old = (f - g) / lambda.
+  const double lambda = options_.heuristic_weight;
+  heap_.clear();
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    Node& node = nodes_[i];
+    if (node.closed) continue;
+    node.f += lambda * guide_penalty(node.p);
+    heap_.push_back({node.f, static_cast<int32_t>(i)});
+  }
+  std::make_heap(heap_.begin(), heap_.end(), HeapLess{});
+  return true;
 }
 
 bool KinodynamicAstar::primitive_free(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
@@ -433,6 +510,7 @@ SearchSummary KinodynamicAstar::search(const SearchProblem& problem,
   }
 
   origin_ = problem.start_p;
+  guide_ = nullptr;
   goal_p_ = goal;
   goal_v_ = problem.goal_v;
   force_ = problem.nominal_force;
@@ -475,6 +553,8 @@ SearchSummary KinodynamicAstar::search(const SearchProblem& problem,
     if (node.closed || top.f != node.f) continue;  // stale entry of an improved node
     node.closed = true;
     ++sum.expanded_nodes;
+    if (sum.expanded_nodes == options_.guide_after_expansions && !far)
+      sum.guided = activate_guide(checker);
     if ((node.p - goal_p_).norm() <= options_.shot_distance && try_shot(node, checker)) {
       terminal = top.node;
       with_shot = true;

@@ -118,7 +118,8 @@ struct LabelTransform {
   // In: the packed occupancy rows. Out: 2-bit labels, *boundary the kBoundary count.
   static void run(const std::vector<uint8_t>& near_left, const std::vector<uint8_t>& near_right,
                   const std::array<int64_t, 3>& dims, int64_t sub, int64_t reach, int64_t cap,
-                  int64_t block_below, std::vector<uint8_t>* labels, size_t* boundary) {
+                  int64_t block_below, std::vector<uint8_t>* labels, size_t* boundary,
+                  GuideGrid* guide) {
     const int64_t nx = dims[0], ny = dims[1], nz = dims[2];
     const int64_t W = sub * nx, H = sub * ny, D = sub * nz;
     const T tcap = static_cast<T>(cap);
@@ -185,6 +186,8 @@ struct LabelTransform {
     std::vector<T> c_near(static_cast<size_t>(W)), c_far(static_cast<size_t>(W));
     std::vector<uint8_t> l(static_cast<size_t>(W));
     size_t count = 0;
+    const int64_t cf = 2 * sub;  // label cells per guide cell edge
+    const int64_t gx = guide->dims[0], gy = guide->dims[1];
     for (int64_t jz = 0; jz < D; ++jz)
       for (int64_t jy = 0; jy < H; ++jy) {
         const int64_t z = jz / sub, q = jz % sub;
@@ -206,12 +209,18 @@ struct LabelTransform {
           if (gf < tcap)
             for (int64_t j = 0; j < W; ++j) c_far[static_cast<size_t>(j)] = std::min<T>(c_far[static_cast<size_t>(j)], static_cast<T>(in_f[j] + gf));
         }
-        if (!used) continue;  // nothing within reach: all kFree (0)
+        uint8_t* guide_row = &guide->passable[static_cast<size_t>(gx * (jy / cf + gy * (jz / cf)))];
+        if (!used) {  // nothing within reach: all kFree (0)
+          std::fill(guide_row, guide_row + gx, uint8_t{1});
+          continue;
+        }
         const T tblock = static_cast<T>(block_below);
         for (int64_t j = 0; j < W; ++j)
           l[static_cast<size_t>(j)] = static_cast<uint8_t>((c_near[static_cast<size_t>(j)] < tcap) +
                                                            (c_far[static_cast<size_t>(j)] < tblock));
         const size_t base = static_cast<size_t>((jz * H + jy) * W);
+        for (int64_t j = 0; j < W; ++j)
+          if (l[static_cast<size_t>(j)] == 0) guide_row[j / cf] = 1;
         for (int64_t j = 0; j < W; ++j) {
           const uint8_t v = l[static_cast<size_t>(j)];
           if (!v) continue;
@@ -241,17 +250,27 @@ void InflatedViewChecker::build_labels() {
   const int64_t block_below = static_cast<int64_t>(std::ceil(rc2 - 1e-9));  // kBlocked iff D_far < it
   const int64_t reach = static_cast<int64_t>(std::ceil(radius_ * inv_resolution_)) + 1;
   static_assert(kNoNear == InflatedViewCheckerNoNear);
+  guide_.min = origin_;
+  guide_.cell = 2.0 * resolution_;
+  guide_.radius = radius_;
+  for (size_t a = 0; a < 3; ++a) guide_.dims[a] = static_cast<int>((dims_[a] + 1) / 2);
+  guide_.passable.assign(static_cast<size_t>(guide_.dims[0]) * static_cast<size_t>(guide_.dims[1]) *
+                             static_cast<size_t>(guide_.dims[2]),
+                         0);
   if (reach >= kNoNear)  // a radius of hundreds of voxels: no labels, every query exact
     labels_.clear();
   else if (2 * cap < 255)
     LabelTransform<uint8_t>::run(near_left_, near_right_, dims_, sub_, reach, cap, block_below, &labels_,
-                                 &boundary_count_);
+                                 &boundary_count_, &guide_);
   else if (2 * cap < 65535)
     LabelTransform<uint16_t>::run(near_left_, near_right_, dims_, sub_, reach, cap, block_below, &labels_,
-                                  &boundary_count_);
+                                  &boundary_count_, &guide_);
   else  // a radius of hundreds of voxels: no labels, every query exact
     labels_.clear();
-  if (labels_.empty()) boundary_count_ = cell_count_;
+  if (labels_.empty()) {
+    boundary_count_ = cell_count_;
+    guide_.passable.clear();
+  }
 }
 
 namespace {

@@ -70,6 +70,10 @@ std::optional<Issue> first_issue(const SearchOptions& o) {
   if (!(std::isfinite(o.time_budget_ms) && o.time_budget_ms > 0))
     return issue("time_budget_ms", o.time_budget_ms, "> 0 ms");
   if (o.max_expansions < 1) return issue("max_expansions", o.max_expansions, ">= 1");
+  if (o.guide_after_expansions < 0)
+    return issue("guide_after_expansions", o.guide_after_expansions, ">= 0 (0: off)");
+  if (!(std::isfinite(o.guide_weight) && o.guide_weight > 0))
+    return issue("guide_weight", o.guide_weight, "> 0");
   return std::nullopt;
 }
 
@@ -100,6 +104,8 @@ SearchOptions SearchOptions::load(const ConfigNode& node) {
   o.yaw_min_speed = node.get<double>("yaw_min_speed", o.yaw_min_speed);
   o.time_budget_ms = node.get<double>("time_budget_ms", o.time_budget_ms);
   o.max_expansions = node.get<int>("max_expansions", o.max_expansions);
+  o.guide_after_expansions = node.get<int>("guide_after_expansions", o.guide_after_expansions);
+  o.guide_weight = node.get<double>("guide_weight", o.guide_weight);
   if (const auto bad = first_issue(o)) node.fail(bad->key, bad->message);
   return o;
 }

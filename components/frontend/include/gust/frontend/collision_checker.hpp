@@ -8,10 +8,23 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <vector>
 
 namespace gust::frontend {
+
+// A coarse picture of free space for search guidance: cells of edge `cell` (m) from `min`
+// (world), x fastest; passable[i] != 0 when cell i holds a region free at `radius`. A
+// guide, not a proof: the search still checks every point, and a cell marked 0 is only
+// explored last.
+struct GuideGrid {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  double cell = 0.0;
+  double radius = 0.0;
+  std::array<int, 3> dims{0, 0, 0};
+  std::vector<uint8_t> passable;
+};
 
 // Answer of CollisionChecker::quick_check.
 enum class QuickCheck : uint8_t { kFree, kBlocked, kUnsure };
@@ -28,6 +41,8 @@ class CollisionChecker {
   virtual QuickCheck quick_check(const Eigen::Vector3d& p, double radius) const {
     return is_free(p, radius) ? QuickCheck::kFree : QuickCheck::kBlocked;
   }
+  // The checker's GuideGrid, if it keeps one (nullptr: none).
+  virtual const GuideGrid* guide_grid() const { return nullptr; }
   // The axis-aligned region (m, world) outside which everything counts as occupied, e.g.
   // the map window; false when there is none. The search clips its horizon to it, so a
   // goal outside the map gets a partial path to the map's edge instead of a failure.

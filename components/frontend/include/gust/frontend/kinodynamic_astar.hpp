@@ -95,6 +95,7 @@ struct SearchSummary {
   int expanded_nodes = 0;
   int max_expansions = 0;      // requested cap (SearchOptions::max_expansions)
   int generated_nodes = 0;     // nodes created or improved
+  bool guided = false;          // the obstacle-aware heuristic term was switched on
   int64_t collision_checks = 0;  // points checked (CollisionChecker::quick_check calls)
   double time_budget_ms = 0.0;   // requested cap
   int64_t search_time_us = 0;  // wall time of search(), steady_clock
@@ -170,6 +171,11 @@ class KinodynamicAstar {
   // Expands node with `prims`; returns how many children were created or improved.
   int expand(int32_t index, const std::vector<Primitive>& prims, const CollisionChecker& checker);
   double heuristic(const Eigen::Vector3d& p, const Eigen::Vector3d& v, double* time) const;
+  // Detour cost of p on the guide (0 when off or outside the grid).
+  double guide_penalty(const Eigen::Vector3d& p) const;
+  // Breadth-first search from the goal over checker.guide_grid(), then re-keys the open
+  // list; false (nothing changed) without a usable grid.
+  bool activate_guide(const CollisionChecker& checker);
   void build_path(int32_t terminal, bool with_shot, SearchResult* out) const;
 
   SearchOptions options_;
@@ -198,6 +204,13 @@ class KinodynamicAstar {
   size_t table_size_ = 0;
   std::vector<Primitive> init_primitives_;
   std::vector<Eigen::Vector3d> unsure_;
+  // Guide (per search).
+  const GuideGrid* guide_ = nullptr;  // non-null while the guide term is on
+  std::array<int, 3> guide_goal_{0, 0, 0};
+  double guide_scale_ = 0.0;          // cost per metre of detour
+  std::vector<uint16_t> guide_steps_;  // cells from the goal cell, kGuideUnreached if none
+  std::vector<std::array<int, 3>> guide_queue_;
+  static constexpr uint16_t kGuideUnreached = 0xFFFF;
 };
 
 }  // namespace gust::frontend

@@ -56,6 +56,9 @@ class InflatedViewChecker final : public CollisionChecker {
   // outermost voxel layer).
   QuickCheck quick_check(const Eigen::Vector3d& p, double radius) const override;
   bool known_region(Eigen::Vector3d* min, Eigen::Vector3d* max) const override;
+  // Cells of two voxels, passable when one of their label cells is kFree (none when the
+  // labels are off).
+  const GuideGrid* guide_grid() const override { return guide_.passable.empty() ? nullptr : &guide_; }
 
   double radius() const { return radius_; }
   // Label cells "near a surface" (exact query needed) and all label cells, for benchmarks.
@@ -100,6 +103,7 @@ class InflatedViewChecker final : public CollisionChecker {
   std::vector<uint8_t> labels_;  // 2-bit Label per cell, x fastest, 4 cells a byte
   size_t cell_count_ = 0;
   size_t boundary_count_ = 0;
+  GuideGrid guide_;
 };
 
 }  // namespace gust::frontend
