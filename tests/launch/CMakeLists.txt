@@ -5,3 +5,23 @@ if(TARGET gust_launch_lib)
   target_compile_definitions(gust_launch_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(gust_launch_tests PROPERTIES TIMEOUT 60)
 endif()
+
+# The demo launch file as separate processes over DDS in real time (domains 80-81): the
+# flight, and the flight with gust_frontend killed mid-way. They never run at the same
+# time (two real-time stacks on a small machine would starve each other).
+set(GUST_FLIGHT_APPS gust_launch gust_sim gust_mapping gust_force_estimator gust_frontend gust_corridor gust_nmpc
+  gust_topic)
+set(GUST_HAVE_FLIGHT_APPS ON)
+foreach(app IN LISTS GUST_FLIGHT_APPS)
+  if(NOT TARGET ${app})
+    set(GUST_HAVE_FLIGHT_APPS OFF)
+  endif()
+endforeach()
+if(GUST_HAVE_FLIGHT_APPS)
+  add_executable(gust_launch_flight_tests launch_flight_test.cpp)
+  target_link_libraries(gust_launch_flight_tests PRIVATE GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_launch_flight_tests PRIVATE GUST_LAUNCH="$<TARGET_FILE:gust_launch>"
+    GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(gust_launch_flight_tests ${GUST_FLIGHT_APPS})
+  gtest_discover_tests(gust_launch_flight_tests PROPERTIES TIMEOUT 150 RESOURCE_LOCK gust_realtime_flight)
+endif()
