@@ -49,14 +49,14 @@ set(GUST_VIZ_WEB_DIST ${GUST_VIZ_WEB_BUILD}/dist CACHE INTERNAL "built gust_viz 
 if(GUST_BUILD_WEB AND GUST_NPM AND EXISTS ${GUST_VIZ_WEB_SRC}/package-lock.json)
   file(GLOB_RECURSE GUST_VIZ_WEB_SOURCES CONFIGURE_DEPENDS ${GUST_VIZ_WEB_SRC}/src/*)
   set(web_files ${GUST_VIZ_WEB_SRC}/index.html ${GUST_VIZ_WEB_SRC}/vite.config.js)
+  file(MAKE_DIRECTORY ${GUST_VIZ_WEB_BUILD})
   add_custom_command(
     OUTPUT ${GUST_VIZ_WEB_BUILD}/node_modules/.gust_npm_ci
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${GUST_VIZ_WEB_BUILD}
     COMMAND ${CMAKE_COMMAND} -E copy ${GUST_VIZ_WEB_SRC}/package.json ${GUST_VIZ_WEB_SRC}/package-lock.json
             ${GUST_VIZ_WEB_BUILD}/
     COMMAND ${GUST_NPM} ci --no-audit --no-fund --loglevel=error
     COMMAND ${CMAKE_COMMAND} -E touch ${GUST_VIZ_WEB_BUILD}/node_modules/.gust_npm_ci
-    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    WORKING_DIRECTORY ${GUST_VIZ_WEB_BUILD}
     DEPENDS ${GUST_VIZ_WEB_SRC}/package.json ${GUST_VIZ_WEB_SRC}/package-lock.json
     COMMENT "gust_viz web: npm ci"
     VERBATIM)

@@ -31,9 +31,9 @@ find_program(GUST_CHROMIUM NAMES chromium chromium-browser)
 find_program(GUST_NODE node)
 if(TARGET gust_viz AND TARGET gust_viz_web AND GUST_CHROMIUM AND GUST_NODE AND GUST_NPM)
   set(browser_dir ${CMAKE_CURRENT_BINARY_DIR}/browser)
+  file(MAKE_DIRECTORY ${browser_dir})
   add_custom_command(
     OUTPUT ${browser_dir}/node_modules/.gust_npm_ci
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${browser_dir}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/browser/package.json
             ${CMAKE_CURRENT_SOURCE_DIR}/browser/package-lock.json ${browser_dir}/
     COMMAND ${GUST_NPM} ci --no-audit --no-fund --loglevel=error

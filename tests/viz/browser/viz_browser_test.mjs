@@ -54,15 +54,17 @@ async function startViz() {
 async function main() {
   const url = await startViz();
   log('gust_viz at', url);
-  browser = await chromium.launch({
+  // A fresh profile per run (playwright passes it as --user-data-dir).
+  browser = await chromium.launchPersistentContext(profile, {
     executablePath: args.chromium,
     headless: true,
+    viewport: { width: 1280, height: 800 },
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
       '--disable-background-networking', '--disable-component-update', '--disable-sync',
       // Software WebGL (SwiftShader) so the screenshot shows the 3D scene without a GPU.
-      '--enable-unsafe-swiftshader', '--use-angle=swiftshader', `--user-data-dir=${profile}`],
+      '--enable-unsafe-swiftshader', '--use-angle=swiftshader'],
   });
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const page = browser.pages()[0] || (await browser.newPage());
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
   await page.goto(url, { waitUntil: 'load' });
