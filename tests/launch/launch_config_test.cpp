@@ -6,8 +6,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+
+#include <yaml-cpp/yaml.h>
 
 #include "gust/core/config.hpp"
 
@@ -58,6 +61,32 @@ TEST(LaunchConfig, TheDemoLaunchFileLoadsWithItsProcessesInOrder) {
   EXPECT_GE(frontend.max_restarts, 1);
   EXPECT_TRUE(frontend.required);
   EXPECT_EQ(c.processes[7].dds_args, DdsArgs::kPrepend) << "gust_topic takes the DDS options before its subcommand";
+}
+
+// The goal process sends the sim scenario's first goal (scripts/demo sets both from
+// GUST_DEMO_SCENARIO; a plain `gust_launch config/launch/demo.yaml` relies on this).
+TEST(LaunchConfig, TheDemoGoalIsTheDemoScenariosGoal) {
+  const LaunchConfig c = gust::launch::load_launch_file(GUST_SOURCE_DIR "/config/launch/demo.yaml");
+  std::string scenario;
+  std::vector<std::string> goal_args;
+  for (const auto& p : c.processes) {
+    if (p.name == "sim")
+      for (size_t i = 0; i + 1 < p.args.size(); ++i)
+        if (p.args[i] == "--scenario") scenario = p.args[i + 1];
+    if (p.name == "goal") goal_args = p.args;
+  }
+  ASSERT_FALSE(scenario.empty());
+  ASSERT_GE(goal_args.size(), 3u);
+  EXPECT_EQ(goal_args[0], "pub");
+  EXPECT_EQ(goal_args[1], "goal");
+  EXPECT_NE(std::find(goal_args.begin(), goal_args.end(), "--keep"), goal_args.end())
+      << "a restarted frontend needs the goal still published";
+  const YAML::Node sent = YAML::Load(goal_args[2]);
+  const YAML::Node wanted = YAML::LoadFile(std::string(GUST_SOURCE_DIR) + "/" + scenario)["goals"][0]["position"];
+  ASSERT_TRUE(wanted.IsSequence()) << scenario;
+  EXPECT_EQ(sent["x"].as<double>(), wanted[0].as<double>());
+  EXPECT_EQ(sent["y"].as<double>(), wanted[1].as<double>());
+  EXPECT_EQ(sent["z"].as<double>(), wanted[2].as<double>());
 }
 
 TEST(LaunchConfig, DefaultsAreDocumented) {
