@@ -11,9 +11,9 @@ polytope:
   max_halfspaces: 30      # box faces included
   metric: inertia         # inertia | mvie: ellipsoid that steers each separation round
   inertia_powers: [0.75, 0.5, 1.0]  # inertia: semi-axis powers, the next one on a stall
-  max_iterations: 12      # separation rounds (mvie: each followed by an MVIE solve)
-  convergence_tolerance: 0.005  # inertia: a round growing the volume less is a stall; mvie: stop
+  max_iterations: 16      # separation rounds (mvie: each followed by an MVIE solve)
+  convergence_tolerance: 0.01  # inertia: a round growing the volume less is a stall; mvie: stop
   seed_margin: 0.02       # m, every halfspace keeps the seed this far inside (less if tighter)
   mvie_tolerance: 0.01    # MVIE optimality gap, log-det units (1 % ellipsoid volume)
-  initial_ellipsoid: clearance  # clearance | thin
+  initial_ellipsoid: thin # thin | clearance: metric of the first round
   final_mvie: false       # solve the MVIE of the final polytope too

@@ -5,7 +5,8 @@
 // bench shares its cores). Every polytope is checked: seed inside, no inflated point
 // inside. Also: a whole corridor along a free lane through a forest of each size.
 //
-//   gust_bench_corridor [--seeds N] [--dump DIR]
+//   gust_bench_corridor [--seeds N] [--dump DIR] [variant of the default: --iterations N,
+//     --convergence X, --thin | --clearance, --mvie (classic FIRI rounds), --powers P,P,..]
 // --dump DIR writes cloud_<size>.xyz (x y z per line) and seeds_<size>.csv (seed segment,
 // local box, inflation radius) so any other method can run on the same inputs.
 // Last stdout line: one JSON object.
@@ -212,6 +213,8 @@ int main(int argc, char** argv) {
       fast.convergence_tolerance = std::atof(argv[++i]);
     } else if (a == "--thin") {
       fast.initial_ellipsoid = InitialEllipsoid::kThin;
+    } else if (a == "--clearance") {
+      fast.initial_ellipsoid = InitialEllipsoid::kClearance;
     } else if (a == "--mvie") {
       fast.metric = SeparationMetric::kMvie;
     } else if (a == "--powers" && i + 1 < argc) {  // comma-separated inertia powers
@@ -224,7 +227,7 @@ int main(int argc, char** argv) {
     } else if (a == "--seeds" && i + 1 < argc) {
       n_seeds = std::max(1, std::atoi(argv[++i]));
     } else {
-      std::fprintf(stderr, "usage: %s [--seeds N] [--dump DIR] [--iterations N] [--convergence X] [--thin] [--mvie] "
+      std::fprintf(stderr, "usage: %s [--seeds N] [--dump DIR] [--iterations N] [--convergence X] [--thin|--clearance] [--mvie] "
                    "[--powers P,P,...]\n", argv[0]);
       return 2;
     }

@@ -37,7 +37,8 @@ TEST(CorridorOptions, DefaultsAreValidAndMatchTheShippedFile) {
   EXPECT_DOUBLE_EQ(o.polytope.convergence_tolerance, d.polytope.convergence_tolerance);
   EXPECT_DOUBLE_EQ(o.polytope.seed_margin, d.polytope.seed_margin);
   EXPECT_DOUBLE_EQ(o.polytope.mvie_tolerance, d.polytope.mvie_tolerance);
-  EXPECT_EQ(o.polytope.initial_ellipsoid, InitialEllipsoid::kClearance);
+  EXPECT_EQ(o.polytope.initial_ellipsoid, d.polytope.initial_ellipsoid);
+  EXPECT_EQ(o.polytope.initial_ellipsoid, InitialEllipsoid::kThin);
   EXPECT_EQ(o.polytope.final_mvie, d.polytope.final_mvie);
   EXPECT_EQ(o.polytope.metric, SeparationMetric::kInertia);
   EXPECT_EQ(o.polytope.inertia_powers, d.polytope.inertia_powers);
@@ -52,7 +53,7 @@ TEST(CorridorOptions, DefaultsAreValidAndMatchTheShippedFile) {
 TEST(CorridorOptions, ReadsKeys) {
   auto root = ConfigNode::load_string(
       "seed_length: 2.5\nmax_polytopes: 7\npolytope: {inflation_radius: 0.2, box_half_extent: [3, 2.5, 1.5], "
-      "initial_ellipsoid: thin, final_mvie: true, max_halfspaces: 12, metric: mvie, inertia_powers: [0.5, 1]}",
+      "initial_ellipsoid: clearance, final_mvie: true, max_halfspaces: 12, metric: mvie, inertia_powers: [0.5, 1]}",
       "corridor.yaml");
   const CorridorOptions o = CorridorOptions::load(root);
   root.finish();
@@ -60,7 +61,7 @@ TEST(CorridorOptions, ReadsKeys) {
   EXPECT_EQ(o.max_polytopes, 7);
   EXPECT_DOUBLE_EQ(o.polytope.inflation_radius, 0.2);
   EXPECT_EQ(o.polytope.box_half_extent, Eigen::Vector3d(3, 2.5, 1.5));
-  EXPECT_EQ(o.polytope.initial_ellipsoid, InitialEllipsoid::kThin);
+  EXPECT_EQ(o.polytope.initial_ellipsoid, InitialEllipsoid::kClearance);
   EXPECT_TRUE(o.polytope.final_mvie);
   EXPECT_EQ(o.polytope.max_halfspaces, 12);
   EXPECT_EQ(o.polytope.metric, SeparationMetric::kMvie);

@@ -339,7 +339,7 @@ TEST(PolytopeBuilder, ForestSeedsDefaultVolumeAtLeastFiriFourIterations) {
 }
 
 // Inputs of gust_bench_corridor (268k- and 128k-point forests, the seeds dumped by
-// --dump) on which the previous default (MVIE metric, 3 rounds) lost 12-15 % volume
+// --dump) on which the previous default (MVIE metric, 3 rounds, clearance start) lost 12-15 % volume
 // against the 4-iteration FIRI run; per input, not on the mean.
 TEST(PolytopeBuilder, FormerLosersReachFiriFourVolumePerInput) {
   struct Case {
@@ -360,6 +360,7 @@ TEST(PolytopeBuilder, FormerLosersReachFiriFourVolumePerInput) {
   old_default.metric = SeparationMetric::kMvie;
   old_default.max_iterations = 3;
   old_default.convergence_tolerance = 0.02;
+  old_default.initial_ellipsoid = InitialEllipsoid::kClearance;
   PolytopeBuilder old{old_default};
   uint64_t built_seed = 0;
   std::vector<Eigen::Vector3d> cloud;

@@ -444,9 +444,10 @@ int PolytopeBuilder::separate(const Ellipsoid& metric, const Eigen::Vector3d& s,
   for (size_t i = 0; i < remaining_.size(); ++i) metric_dist_[i] = (Linv * (remaining_[i] - d)).squaredNorm();
   const Eigen::Vector3d qs = Linv * (s - d), qe = Linv * (e - d);
 
+  // Index of the remaining point nearest in the metric (the first of equals); the drop pass
+  // below finds the next one while it compacts.
+  size_t j = static_cast<size_t>(std::min_element(metric_dist_.begin(), metric_dist_.end()) - metric_dist_.begin());
   while (!remaining_.empty()) {
-    const size_t j = static_cast<size_t>(std::min_element(metric_dist_.begin(), metric_dist_.end()) -
-                                         metric_dist_.begin());
     const Eigen::Vector3d p = remaining_[j];
     // Normal farthest from the ellipsoid centre in its metric, seed on the inner side.
     const Eigen::Vector3d x = min_norm_in_cone(Linv * (p - d), qs, qe);
@@ -474,15 +475,21 @@ int PolytopeBuilder::separate(const Ellipsoid& metric, const Eigen::Vector3d& s,
     normals_.push_back(a);
     offsets_.push_back(off);
     // Drop every point whose r-ball the halfspace excludes (p itself included).
-    size_t w = 0;
+    size_t w = 0, next = 0;
+    double next_dist = std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < remaining_.size(); ++i) {
       if (i == j || a.dot(remaining_[i]) - r >= off) continue;
+      if (metric_dist_[i] < next_dist) {
+        next_dist = metric_dist_[i];
+        next = w;
+      }
       remaining_[w] = remaining_[i];
       metric_dist_[w] = metric_dist_[i];
       ++w;
     }
     remaining_.resize(w);
     metric_dist_.resize(w);
+    j = next;
   }
   return blended;
 }

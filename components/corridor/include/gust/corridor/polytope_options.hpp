@@ -7,11 +7,11 @@
 //     max_halfspaces: 30
 //     metric: inertia               # or "mvie" (classic FIRI)
 //     inertia_powers: [0.75, 0.5, 1.0]
-//     max_iterations: 12
-//     convergence_tolerance: 0.005
+//     max_iterations: 16
+//     convergence_tolerance: 0.01
 //     seed_margin: 0.02             # m
 //     mvie_tolerance: 0.01
-//     initial_ellipsoid: clearance  # or "thin"
+//     initial_ellipsoid: thin       # or "clearance"
 //     final_mvie: false
 //   seed_length: 1.0                # CorridorOptions::load(root)
 //   reuse_margin: 0.1
@@ -30,12 +30,14 @@ class ConfigNode;
 
 namespace gust::corridor {
 
-// Start of the FIRI alternation.
+// Metric of the first separation round.
 //  kClearance: the largest ellipsoid of revolution around the seed segment that keeps the
 //    inflation radius from every point (semi-axes L/2 + rho, rho, rho with rho = 0.9 x
-//    (clearance - radius)). A good first ellipsoid saves iterations.
+//    (clearance - radius)). A good first ellipsoid saves MVIE iterations.
 //  kThin: a thin ellipsoid along the seed (rho = min(0.05 m, half the free clearance)), the
-//    classic FIRI start; used by the 4-iteration reference run.
+//    classic FIRI start; used by the 4-iteration reference run, and the default: with the
+//    inertia metric it costs ~10 % more rounds than kClearance but its worst input is far
+//    better (bench: worst volume ratio to FIRI-4 0.997 against 0.977).
 enum class InitialEllipsoid { kClearance, kThin };
 
 // The ellipsoid whose metric steers each separation round after the first.
@@ -69,11 +71,11 @@ struct PolytopeOptions {
   std::vector<double> inertia_powers{0.75, 0.5, 1.0};
   // Separation rounds (kMvie: each but the last followed by an MVIE). Key
   // `max_iterations`, in [1, 50].
-  int max_iterations = 12;
+  int max_iterations = 16;
   // kMvie: stop when the MVIE volume grows by less than this fraction. kInertia: a round
   // that grows the polytope volume by less than this fraction is a stall; stop after one
   // stall per power in a row. Key `convergence_tolerance`, in [0, 1).
-  double convergence_tolerance = 0.005;
+  double convergence_tolerance = 0.01;
   // m, every halfspace keeps the seed segment at least min(seed_margin, half the free
   // clearance) inside. Key `seed_margin`, in [0.001, 1] (> 0: the MVIE needs an interior).
   double seed_margin = 0.02;
@@ -82,7 +84,7 @@ struct PolytopeOptions {
   // `mvie_tolerance`, in [1e-6, 0.1].
   double mvie_tolerance = 1e-2;
   // Key `initial_ellipsoid`: "clearance" | "thin".
-  InitialEllipsoid initial_ellipsoid = InitialEllipsoid::kClearance;
+  InitialEllipsoid initial_ellipsoid = InitialEllipsoid::kThin;
   // true: solve the MVIE of the final polytope for Polytope::ellipsoid even when the
   // iteration limit stopped the loop (else the last ellipsoid is shrunk to fit: exactly
   // inscribed, not maximal). Key `final_mvie`.
