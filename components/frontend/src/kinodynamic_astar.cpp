@@ -260,36 +260,35 @@ bool KinodynamicAstar::activate_guide(const CollisionChecker& checker) {
   const size_t n = g->passable.size();
   const auto index = [&](int x, int y, int z) { return static_cast<size_t>(x + d[0] * (y + d[1] * z)); };
   const size_t goal = index(guide_goal_[0], guide_goal_[1], guide_goal_[2]);
-  if (!g->passable[goal]) return false;  // cannot happen for a free goal; be safe
+  // The seed need not be passable itself (a goal near a surface), but must be inside the
+  // outermost layer for the unchecked neighbours.
+  for (size_t a = 0; a < 3; ++a)
+    if (guide_goal_[a] < 1 || guide_goal_[a] > d[a] - 2) return false;
   guide_steps_.assign(n, kGuideUnreached);
   guide_queue_.clear();
-  guide_queue_.push_back({guide_goal_[0], guide_goal_[1], guide_goal_[2]});
+  guide_queue_.push_back(static_cast<int32_t>(goal));
   guide_steps_[goal] = 0;
   // Breadth first until a little beyond the start's distance: the search lives there.
+  // The grid's outermost layer is never passable, so neighbours need no bounds checks.
   std::array<int, 3> start_cell;
-  const bool start_in = guide_cell(*g, origin_, &start_cell);
-  const size_t start = start_in ? index(start_cell[0], start_cell[1], start_cell[2]) : n;
+  const size_t start = guide_cell(*g, origin_, &start_cell)
+                           ? index(start_cell[0], start_cell[1], start_cell[2])
+                           : n;
+  const int64_t offsets[6] = {1, -1, d[0], -d[0], int64_t{d[0]} * d[1], -int64_t{d[0]} * d[1]};
+  const uint8_t* passable = g->passable.data();
+  uint16_t* steps = guide_steps_.data();
   int limit = kGuideUnreached - 1;
   for (size_t head = 0; head < guide_queue_.size(); ++head) {
-    const std::array<int, 3> c = guide_queue_[head];
-    const size_t i = index(c[0], c[1], c[2]);
-    const int steps = guide_steps_[i];
-    if (steps >= limit) break;
-    if (i == start) limit = std::min(limit, steps + steps / 2 + 10);
-    const uint16_t next = static_cast<uint16_t>(steps + 1);
-    const auto visit = [&](int x, int y, int z) {
-      const size_t j = index(x, y, z);
-      if (!g->passable[j] || guide_steps_[j] != kGuideUnreached) return;
-      guide_steps_[j] = next;
-      if (j == start) limit = std::min(limit, next + next / 2 + 10);
-      guide_queue_.push_back({x, y, z});
-    };
-    if (c[0] > 0) visit(c[0] - 1, c[1], c[2]);
-    if (c[0] + 1 < d[0]) visit(c[0] + 1, c[1], c[2]);
-    if (c[1] > 0) visit(c[0], c[1] - 1, c[2]);
-    if (c[1] + 1 < d[1]) visit(c[0], c[1] + 1, c[2]);
-    if (c[2] > 0) visit(c[0], c[1], c[2] - 1);
-    if (c[2] + 1 < d[2]) visit(c[0], c[1], c[2] + 1);
+    const int64_t i = guide_queue_[head];
+    const int s = steps[i];
+    if (s >= limit) break;
+    if (static_cast<size_t>(i) == start) limit = std::min(limit, s + s / 4 + 8);
+    for (const int64_t o : offsets) {
+      const int64_t j = i + o;
+      if (!passable[j] || steps[j] != kGuideUnreached) continue;
+      steps[j] = static_cast<uint16_t>(s + 1);
+      guide_queue_.push_back(static_cast<int32_t>(j));
+    }
   }
   guide_ = g;
   guide_scale_ = options_.guide_weight * options_.time_weight / options_.max_vel;

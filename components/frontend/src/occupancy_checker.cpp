@@ -267,10 +267,18 @@ void InflatedViewChecker::build_labels() {
                                   &boundary_count_, &guide_);
   else  // a radius of hundreds of voxels: no labels, every query exact
     labels_.clear();
-  if (labels_.empty()) {
-    boundary_count_ = cell_count_;
+  const auto& gd = guide_.dims;
+  if (labels_.empty() || gd[0] < 3 || gd[1] < 3 || gd[2] < 3) {
+    if (labels_.empty()) boundary_count_ = cell_count_;
     guide_.passable.clear();
+    return;
   }
+  // The outermost layer off (GuideGrid's contract): within a cell of the window's faces.
+  for (int z = 0; z < gd[2]; ++z)
+    for (int y = 0; y < gd[1]; ++y)
+      for (int x = 0; x < gd[0]; ++x)
+        if (x == 0 || y == 0 || z == 0 || x == gd[0] - 1 || y == gd[1] - 1 || z == gd[2] - 1)
+          guide_.passable[static_cast<size_t>(x + gd[0] * (y + gd[1] * z))] = 0;
 }
 
 namespace {

@@ -17,7 +17,8 @@ namespace gust::frontend {
 // A coarse picture of free space for search guidance: cells of edge `cell` (m) from `min`
 // (world), x fastest; passable[i] != 0 when cell i holds a region free at `radius`. A
 // guide, not a proof: the search still checks every point, and a cell marked 0 is only
-// explored last.
+// explored last. The outermost layer of cells is always 0 (no bounds checks for
+// neighbours); dims >= 3 per axis.
 struct GuideGrid {
   Eigen::Vector3d min = Eigen::Vector3d::Zero();
   double cell = 0.0;

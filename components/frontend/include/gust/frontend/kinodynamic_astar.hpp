@@ -209,7 +209,7 @@ class KinodynamicAstar {
   std::array<int, 3> guide_goal_{0, 0, 0};
   double guide_scale_ = 0.0;          // cost per metre of detour
   std::vector<uint16_t> guide_steps_;  // cells from the goal cell, kGuideUnreached if none
-  std::vector<std::array<int, 3>> guide_queue_;
+  std::vector<int32_t> guide_queue_;
   static constexpr uint16_t kGuideUnreached = 0xFFFF;
 };
 

@@ -71,7 +71,7 @@ struct SearchOptions {
   double yaw_min_speed = 0.2;
   // After this many expansions without reaching the goal, the heuristic adds the detour
   // that obstacles force: a breadth-first search from the goal over the checker's
-  // GuideGrid (when it has one; 6-connected, up to 1.5x the start's distance + 10 cells)
+  // GuideGrid (when it has one; 6-connected, up to 1.25x the start's distance + 8 cells)
   // gives each cell its path length around obstacles, and guide_weight x (that length -
   // the grid's straight-line length) x time_weight / max_vel is added to h (the open list
   // is re-keyed once). Easy searches never pay for it; hard ones (the goal behind a
