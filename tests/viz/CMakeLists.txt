@@ -51,7 +51,7 @@ if(TARGET gust_viz AND TARGET gust_viz_web AND GUST_CHROMIUM AND GUST_NODE AND G
     DEPENDS ${browser_dir}/node_modules/.gust_npm_ci ${browser_dir}/viz_browser_test.mjs)
   add_test(NAME gust_viz.browser
     COMMAND ${GUST_NODE} ${browser_dir}/viz_browser_test.mjs
-      --viz $<TARGET_FILE:gust_viz> --report-sample $<TARGET_FILE:gust_viz_report_sample>
+      --viz $<TARGET_FILE:gust_viz> --viz-config ${CMAKE_CURRENT_SOURCE_DIR}/browser/viz_test.yaml --report-sample $<TARGET_FILE:gust_viz_report_sample>
       --scenario ${CMAKE_SOURCE_DIR}/config/scenarios/wind_corridor.yaml --config-dir ${CMAKE_SOURCE_DIR}/config
       --web-dir ${GUST_VIZ_WEB_DIST} --chromium ${GUST_CHROMIUM} --out ${CMAKE_CURRENT_BINARY_DIR}/browser_out
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -25,40 +25,57 @@ try {
 
 const camera = new THREE.PerspectiveCamera(55, window.innerWidth / window.innerHeight, 0.05, 500);
 camera.up.set(0, 0, 1);
-camera.position.set(-6, -9, 7);
+// Behind and above, looking along +x (the way to the goal in the scenarios): between the
+// walls of a corridor the vehicle stays in sight.
+const FOLLOW_OFFSET = new THREE.Vector3(-5.5, -1.2, 5.0);
 const controls = new OrbitControls(camera, renderer ? renderer.domElement : document.body);
-controls.target.set(4, 0, 1);
+controls.target.set(2, 0, 1);
+camera.position.copy(controls.target).add(FOLLOW_OFFSET);
 controls.update();
 
 const view = new SceneView();
 window.gustScene = view.counts;
 
+// Render on demand (new data, camera moved), at most ~30 frames per second: a software
+// rasteriser (headless, no GPU) then keeps up, and an idle page costs nothing.
+let dirty = true;
+controls.addEventListener('change', () => (dirty = true));
+
 window.addEventListener('resize', () => {
   camera.aspect = window.innerWidth / window.innerHeight;
   camera.updateProjectionMatrix();
   if (renderer) renderer.setSize(window.innerWidth, window.innerHeight);
+  dirty = true;
 });
 
 const follow = document.getElementById('follow');
-const lastTarget = new THREE.Vector3();
-function animate() {
+let lastFrame = performance.now();
+function animate(now) {
   requestAnimationFrame(animate);
+  const dt = Math.min(1, (now - lastFrame) / 1000);
+  if (dt < 0.03 && !dirty) return;
   if (follow.checked && view.hasVehicle()) {
-    // Move the orbit target with the vehicle, keeping the camera offset.
-    const p = view.vehiclePosition();
-    const d = p.clone().sub(lastTarget);
-    if (d.lengthSq() > 0) {
-      controls.target.add(d.clone().multiplyScalar(0.15));
-      camera.position.add(d.clone().multiplyScalar(0.15));
-      lastTarget.add(d.multiplyScalar(0.15));
+    // Ease the orbit target toward the vehicle (time constant 0.3 s), camera along.
+    const d = view.vehiclePosition().sub(controls.target);
+    if (d.lengthSq() > 1e-6) {
+      d.multiplyScalar(1 - Math.exp(-dt / 0.3));
+      controls.target.add(d);
+      camera.position.add(d);
+      dirty = true;
     }
   }
+  lastFrame = now;
+  if (!dirty) return;
+  dirty = false;
   controls.update();
-  if (renderer) renderer.render(view.scene, camera);
+  if (renderer) {
+    const t = performance.now();
+    renderer.render(view.scene, camera);
+    view.counts.renderMs = performance.now() - t;
+  }
   view.counts.frames++;
 }
-lastTarget.copy(controls.target);
-animate();
+requestAnimationFrame(animate);
 
 // WebSocket with reconnect: the server sends the latest of every channel on connect.
 const linkEl = document.getElementById('link');
@@ -72,6 +89,7 @@ function connect() {
   ws.onmessage = (ev) => {
     try {
       view.apply(JSON.parse(ev.data));
+      dirty = true;
     } catch (e) {
       view.counts.errors++;
       console.error('gust_viz: bad update', e);

@@ -67,6 +67,11 @@ export class SceneView {
       this.scene.add(this.groups[name]);
     }
     this.vehicle = this.makeVehicle();
+    // A vertical stem from the ground finds the vehicle among tall obstacles.
+    const stemGeom = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(0, 0, 0), new THREE.Vector3(0, 0, 1)]);
+    this.stem = new THREE.Line(stemGeom, new THREE.LineBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.6 }));
+    this.stem.visible = false;
+    this.scene.add(this.stem);
     this.vehicle.visible = false;
     this.scene.add(this.vehicle);
     this.estimateMarker = new THREE.Mesh(
@@ -148,14 +153,15 @@ export class SceneView {
     const m = new THREE.Matrix4();
     const c = new THREE.Color();
     const [x0, y0, z0] = u.min;
-    const zspan = Math.max(0.5, u.max[2] - u.min[2]);
     for (let i = 0; i < n; i++) {
       const x = x0 + (u.voxels[3 * i] + 0.5) * res;
       const y = y0 + (u.voxels[3 * i + 1] + 0.5) * res;
       const z = z0 + (u.voxels[3 * i + 2] + 0.5) * res;
       m.makeTranslation(x, y, z);
       this.voxelMesh.setMatrixAt(i, m);
-      c.setHSL(0.08 + 0.5 * ((z - z0) / zspan), 0.35, 0.55); // colour by height
+      // Colour by height: ground dark and brown, high obstacles light blue-grey.
+      const h = Math.min(1, Math.max(0, z / 3.0));
+      c.setHSL(0.09 + 0.45 * h, 0.3 + 0.1 * h, 0.28 + 0.35 * h);
       this.voxelMesh.setColorAt(i, c);
     }
     this.voxelMesh.count = n;
@@ -170,6 +176,9 @@ export class SceneView {
     this.vehicle.quaternion.set(u.q[1], u.q[2], u.q[3], u.q[0]); // wire order w x y z
     this.vehicle.visible = true;
     this.counts.vehicle = true;
+    this.stem.visible = u.p[2] > 0.05;
+    this.stem.position.set(u.p[0], u.p[1], 0);
+    this.stem.scale.set(1, 1, Math.max(0.05, u.p[2]));
     if (u.odom_p && u.source === 'ground_truth') {
       this.estimateMarker.position.copy(vec(u.odom_p));
       this.estimateMarker.visible = true;

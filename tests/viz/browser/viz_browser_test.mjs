@@ -11,7 +11,7 @@ import { chromium } from 'playwright-core';
 
 const args = {};
 for (let i = 2; i < process.argv.length; i += 2) args[process.argv[i].replace(/^--/, '')] = process.argv[i + 1];
-for (const k of ['viz', 'report-sample', 'scenario', 'config-dir', 'web-dir', 'chromium', 'out'])
+for (const k of ['viz', 'viz-config', 'report-sample', 'scenario', 'config-dir', 'web-dir', 'chromium', 'out'])
   if (!args[k]) {
     console.error(`missing --${k}`);
     process.exit(2);
@@ -32,6 +32,7 @@ async function startViz() {
   viz = spawn(
     args.viz,
     ['--lockstep-scenario', args.scenario, '--config-dir', args['config-dir'], '--realtime-factor', '2',
+     '--config', args['viz-config'],
      '--linger', '60', '--port', '0', '--web-dir', args['web-dir'], '--log-level', 'warn'],
     { stdio: ['ignore', 'pipe', 'pipe'] },
   );
@@ -58,7 +59,7 @@ async function main() {
   browser = await chromium.launchPersistentContext(profile, {
     executablePath: args.chromium,
     headless: true,
-    viewport: { width: 1280, height: 800 },
+    viewport: { width: 1024, height: 640 },
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
       '--disable-background-networking', '--disable-component-update', '--disable-sync',
       // Software WebGL (SwiftShader) so the screenshot shows the 3D scene without a GPU.
@@ -81,15 +82,22 @@ async function main() {
     const s = await page.evaluate(() => JSON.stringify(window.gustScene));
     fail(`scene incomplete after 45 s: ${s} (${e.message})`);
   });
-  // A little more flight so the screenshot shows the trail and the map.
-  await page.waitForFunction(() => window.gustScene.voxels > 0 && window.gustScene.trailPoints > 20, null, {
-    timeout: 20000,
-    polling: 200,
-  }).catch(() => {});
+  // The map too, if it is there within a few seconds (the screenshot is nicer with it).
+  await page.waitForFunction(() => window.gustScene.voxels > 0, null, { timeout: 5000, polling: 200 }).catch(() => {});
   const scene = await page.evaluate(() => window.gustScene);
   log('scene', JSON.stringify(scene));
   if (scene.errors > 0 || errors.length) fail(`page errors: ${scene.errors} bad updates, ${errors.join('; ')}`);
   if (!scene.connected) fail('page not connected');
+  // Stop the trial first: the screenshot then waits for one frame of a still scene, not
+  // for a software rasteriser racing live updates on a loaded machine.
+  viz.removeAllListeners('exit');
+  const exited = new Promise((resolve) => viz.once('exit', (code, signal) => resolve({ code, signal })));
+  viz.kill('SIGTERM');
+  const timeout = new Promise((resolve) => setTimeout(() => resolve(null), 15000));
+  const ended = await Promise.race([exited, timeout]);
+  if (!ended) fail('gust_viz did not stop within 15 s of SIGTERM');
+  if (ended.code !== 0) fail(`gust_viz stopped with ${JSON.stringify(ended)} after SIGTERM, expected exit 0`);
+  log('gust_viz stopped cleanly');
   const shot = join(args.out, 'gust_viz.png');
   await page.screenshot({ path: shot });
   log('screenshot', shot);
