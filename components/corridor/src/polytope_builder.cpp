@@ -436,19 +436,31 @@ int PolytopeBuilder::separate(const Ellipsoid& metric, const Eigen::Vector3d& s,
   const double r = options_.inflation_radius;
   normals_.clear();
   offsets_.clear();
-  remaining_ = box_points_;
   const auto L = metric.shape.triangularView<Eigen::Lower>();
   const Eigen::Matrix3d Linv = L.solve(Eigen::Matrix3d::Identity());
   const Eigen::Vector3d d = metric.center;
-  metric_dist_.resize(remaining_.size());
-  for (size_t i = 0; i < remaining_.size(); ++i) metric_dist_[i] = (Linv * (remaining_[i] - d)).squaredNorm();
+  // Remaining points as columns (x, y, z, metric distance): the drop pass below is then a
+  // branch-free compaction.
+  const size_t n = box_points_.size();
+  rx_.resize(n);
+  ry_.resize(n);
+  rz_.resize(n);
+  metric_dist_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& q = box_points_[i];
+    rx_[i] = q.x();
+    ry_[i] = q.y();
+    rz_[i] = q.z();
+    metric_dist_[i] = (Linv * (q - d)).squaredNorm();
+  }
   const Eigen::Vector3d qs = Linv * (s - d), qe = Linv * (e - d);
 
   // Index of the remaining point nearest in the metric (the first of equals); the drop pass
   // below finds the next one while it compacts.
   size_t j = static_cast<size_t>(std::min_element(metric_dist_.begin(), metric_dist_.end()) - metric_dist_.begin());
-  while (!remaining_.empty()) {
-    const Eigen::Vector3d p = remaining_[j];
+  size_t remaining = n;
+  while (remaining > 0) {
+    const Eigen::Vector3d p(rx_[j], ry_[j], rz_[j]);
     // Normal farthest from the ellipsoid centre in its metric, seed on the inner side.
     const Eigen::Vector3d x = min_norm_in_cone(Linv * (p - d), qs, qe);
     Eigen::Vector3d a_opt = Eigen::Vector3d::Zero();
@@ -471,24 +483,27 @@ int PolytopeBuilder::separate(const Ellipsoid& metric, const Eigen::Vector3d& s,
       if (g(a) < 0) a = a0;
       ++blended;
     }
-    const double off = a.dot(p) - r;
+    const double off = a.x() * p.x() + a.y() * p.y() + a.z() * p.z() - r;
     normals_.push_back(a);
     offsets_.push_back(off);
     // Drop every point whose r-ball the halfspace excludes (p itself included).
+    const double ax = a.x(), ay = a.y(), az = a.z();
     size_t w = 0, next = 0;
     double next_dist = std::numeric_limits<double>::infinity();
-    for (size_t i = 0; i < remaining_.size(); ++i) {
-      if (i == j || a.dot(remaining_[i]) - r >= off) continue;
-      if (metric_dist_[i] < next_dist) {
-        next_dist = metric_dist_[i];
+    for (size_t i = 0; i < remaining; ++i) {
+      const double xi = rx_[i], yi = ry_[i], zi = rz_[i], di = metric_dist_[i];
+      const bool keep = (i != j) & (ax * xi + ay * yi + az * zi - r < off);
+      if (keep & (di < next_dist)) {
+        next_dist = di;
         next = w;
       }
-      remaining_[w] = remaining_[i];
-      metric_dist_[w] = metric_dist_[i];
-      ++w;
+      rx_[w] = xi;
+      ry_[w] = yi;
+      rz_[w] = zi;
+      metric_dist_[w] = di;
+      w += keep ? 1 : 0;
     }
-    remaining_.resize(w);
-    metric_dist_.resize(w);
+    remaining = w;
     j = next;
   }
   return blended;

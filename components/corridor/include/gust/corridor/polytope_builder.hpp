@@ -111,7 +111,7 @@ class PolytopeBuilder {
   MvieOptions mvie_options_;
   // Scratch reused across builds (no allocation in steady state).
   std::vector<Eigen::Vector3d> box_points_;
-  std::vector<Eigen::Vector3d> remaining_;
+  std::vector<double> rx_, ry_, rz_;  // separate(): the points not yet excluded
   std::vector<double> metric_dist_;
   std::vector<Eigen::Vector3d> normals_;
   std::vector<double> offsets_;
