@@ -6,6 +6,7 @@
 // instance, a fully converged SQP on the same problem.
 //
 //   gust_bench_nmpc [--scenarios S] [--cycles C] [--seed X] [--dump DIR] [--dump-max M]
+//                   [--verbose]   (per-cycle iterations and times on stderr)
 //
 // --dump DIR writes the first M (default 50) RTI QPs to DIR/qp_<scenario>_<cycle>.txt
 // in the format of gust/nmpc/ocp_qp_io.hpp, each with its solution.
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
   int scenarios = 10, cycles = 100, dump_max = 50;
   unsigned seed = 1;
   std::string dump_dir;
+  bool verbose = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -69,9 +71,10 @@ int main(int argc, char** argv) {
     else if (a == "--seed") seed = static_cast<unsigned>(std::stoul(next()));
     else if (a == "--dump") dump_dir = next();
     else if (a == "--dump-max") dump_max = std::stoi(next());
+    else if (a == "--verbose") verbose = true;
     else {
       std::fprintf(stderr, "usage: gust_bench_nmpc [--scenarios S] [--cycles C] [--seed X] "
-                           "[--dump DIR] [--dump-max M]\n");
+                           "[--dump DIR] [--dump-max M] [--verbose]\n");
       return 2;
     }
   }
@@ -156,6 +159,11 @@ int main(int argc, char** argv) {
       conv_ms.push_back(sc_full.total_ms);
       ++conv_calls;
       if (sc_full.termination == NmpcTermination::kConverged) ++converged;
+      if (verbose)
+        std::fprintf(stderr, "sc %d cyc %d rti qp_it %d %.3f ms | conv %s sqp_it %d qp_it %d kkt %.2e %.3f ms\n",
+                     sc, cyc, s.qp_iterations, s.rti_ms, to_string(sc_full.termination),
+                     sc_full.sqp_iterations, sc_full.qp_iterations, sc_full.kkt_residual,
+                     sc_full.total_ms);
       // Apply u_0 for one stage on the model with the true force.
       applied = pred.u[0];
       ModelParams fine = model;

@@ -155,15 +155,26 @@ class OcpQpSolver {
   using MatUX = Eigen::Matrix<double, NU, NX>;
   using MatUU = Eigen::Matrix<double, NU, NU>;
 
+  using VecZ = Eigen::Matrix<double, kNz, 1>;
+
   struct StageWork {
-    // Rows: first nb box rows (variable index idx, sign), then the general rows.
-    int nb = 0, nrow = 0;
+    // Rows: [0, nh) hard box rows, [nh, nb) soft box rows, [nb, nrow) the general rows
+    // (soft). Box row i bounds variable idx[i] of z = [x; u] with sign (+1 upper, -1
+    // lower). Hard rows keep s = lam2 = ds = dlam2 = 0, so the per-row updates run as
+    // branch-free vector operations over the two contiguous groups.
+    int nh = 0, nb = 0, nrow = 0;
     std::array<int, 2 * kNz> idx{};
     std::array<double, 2 * kNz> sign{};
     VecR h, rho;  // bound; L1 weight (0 = hard)
     VecR t, lam, s, lam2;
+    VecR g;  // row values (at the point, then at the step)
     VecR r_g, r_s, w1, w2, weff, reff, rho1, rho2;
     VecR dt, dlam, ds, dlam2, dt_aff, dlam_aff, ds_aff, dlam2_aff;
+    // The general rows [C D] on the columns of z holding a nonzero in some used row
+    // (corridor rows act on 3 of 17): gc.col(a) is column gcols[a], rows >= nc unused.
+    Eigen::Matrix<double, NC, kNz> gc;
+    std::array<int, kNz> gcols{};
+    int ngcols = 0;
     VecX dx, grad_x, rx;  // step, LQ gradient, stationarity residual (without pi)
     VecU du, grad_u, ru;
     VecX pi_new;
@@ -174,27 +185,27 @@ class OcpQpSolver {
     VecX p;
     VecU kff;
     VecX defect;  // A x + B u + b - x_{k+1} at the current point
-    // Columns of C (and D) holding a nonzero in some used row: the rank-one updates and
-    // row values touch only these (corridor rows act on 3 of 13 states).
-    std::array<int, NX> ccols{};
-    std::array<int, NU> dcols{};
-    int nccols = 0, ndcols = 0;
     // A = [Ad 0; 0 0], B = [Bd; I] with the last NU states a copy of the previous input
     // (input-rate costs): the Riccati step then works on the NX - NU dynamic states.
     bool lifted = false;
+    int nc() const { return nrow - nb; }
+    int ns() const { return nrow - nh; }
   };
   struct Workspace {
     std::array<StageWork, N + 1> st;
   };
 
-  double row_value(const Qp& qp, int k, int i, const VecX& x, const VecU& u) const;
-  void setup_rows(const Qp& qp, Solution* sol);
+  // out[0, nrow) = row values of (x, u) at stage k (without the bounds).
+  void row_values(int k, const VecX& x, const VecU& u, VecR* out) const;
+  // (gx, gu) += G' v for the rows of stage k (v indexed like the rows).
+  void add_rows_transposed(int k, const VecR& v, VecX* gx, VecU* gu) const;
+  bool setup_rows(const Qp& qp, Solution* sol);  // false: a soft weight is not > 0
   bool factorize(const Qp& qp);  // false: a Riccati block lost definiteness
   static bool cholesky(const MatUU& m, MatUU* l);
   template <int C>
   static void chol_solve(const MatUU& l, Eigen::Matrix<double, NU, C>* b);
   void solve_newton(const Qp& qp);
-  void row_deltas(const Qp& qp, bool affine);
+  void row_deltas(bool affine);
   double max_step() const;
   void write_multipliers(const Qp& qp, Solution* sol) const;
 
@@ -206,24 +217,45 @@ class OcpQpSolver {
 // Implementation.
 
 template <int NX, int NU, int NC, int N>
-double OcpQpSolver<NX, NU, NC, N>::row_value(const Qp& qp, int k, int i, const VecX& x,
-                                             const VecU& u) const {
+void OcpQpSolver<NX, NU, NC, N>::row_values(int k, const VecX& x, const VecU& u,
+                                            VecR* out) const {
   const StageWork& w = ws_->st[k];
-  if (i < w.nb) {
-    const int j = w.idx[i];
-    return w.sign[i] * (j < NX ? x[j] : u[j - NX]);
+  VecZ z;
+  z << x, u;
+  for (int i = 0; i < w.nb; ++i) (*out)[i] = w.sign[i] * z[w.idx[i]];
+  const int nc = w.nc();
+  if (nc == 0) return;
+  auto o = out->segment(w.nb, nc);
+  if (w.ngcols == 0) {
+    o.setZero();
+    return;
   }
-  const int c = i - w.nb;
-  const auto& s = qp.stage[k];
-  double v = 0;
-  for (int a = 0; a < w.nccols; ++a) v += s.C(c, w.ccols[a]) * x[w.ccols[a]];
-  if (k < N)
-    for (int a = 0; a < w.ndcols; ++a) v += s.D(c, w.dcols[a]) * u[w.dcols[a]];
-  return v;
+  o = w.gc.col(0).head(nc) * z[w.gcols[0]];
+  for (int a = 1; a < w.ngcols; ++a) o += w.gc.col(a).head(nc) * z[w.gcols[a]];
 }
 
 template <int NX, int NU, int NC, int N>
-void OcpQpSolver<NX, NU, NC, N>::setup_rows(const Qp& qp, Solution* sol) {
+void OcpQpSolver<NX, NU, NC, N>::add_rows_transposed(int k, const VecR& v, VecX* gx,
+                                                     VecU* gu) const {
+  const StageWork& w = ws_->st[k];
+  for (int i = 0; i < w.nb; ++i) {
+    const int j = w.idx[i];
+    if (j < NX) (*gx)[j] += w.sign[i] * v[i];
+    else (*gu)[j - NX] += w.sign[i] * v[i];
+  }
+  const int nc = w.nc();
+  if (nc == 0) return;
+  for (int a = 0; a < w.ngcols; ++a) {
+    const double d = w.gc.col(a).head(nc).dot(v.segment(w.nb, nc));
+    const int j = w.gcols[a];
+    if (j < NX) (*gx)[j] += d;
+    else (*gu)[j - NX] += d;
+  }
+}
+
+template <int NX, int NU, int NC, int N>
+bool OcpQpSolver<NX, NU, NC, N>::setup_rows(const Qp& qp, Solution* sol) {
+  bool ok = true;
   for (int k = 0; k <= N; ++k) {
     StageWork& w = ws_->st[k];
     const auto& s = qp.stage[k];
@@ -236,23 +268,46 @@ void OcpQpSolver<NX, NU, NC, N>::setup_rows(const Qp& qp, Solution* sol) {
       w.rho[w.nb] = rho;
       ++w.nb;
     };
-    if (k >= 1)
-      for (int j = 0; j < NX; ++j) {
-        add_box(j, -1.0, s.x_lower[j], s.x_weight[j]);
-        add_box(j, 1.0, s.x_upper[j], s.x_weight[j]);
-      }
+    // Hard rows first: the input bounds (and state bounds given a zero weight).
     if (k < N)
       for (int j = 0; j < NU; ++j) {
         add_box(NX + j, -1.0, s.u_lower[j], 0.0);
         add_box(NX + j, 1.0, s.u_upper[j], 0.0);
       }
-    w.nrow = w.nb + s.nc;
-    w.nccols = w.ndcols = 0;
-    for (int j = 0; j < NX; ++j)
-      if (s.nc > 0 && s.C.topRows(s.nc).col(j).cwiseAbs().maxCoeff() > 0) w.ccols[w.nccols++] = j;
-    for (int j = 0; j < NU; ++j)
-      if (s.nc > 0 && k < N && s.D.topRows(s.nc).col(j).cwiseAbs().maxCoeff() > 0)
-        w.dcols[w.ndcols++] = j;
+    if (k >= 1)
+      for (int j = 0; j < NX; ++j)
+        if (!(s.x_weight[j] > 0)) {
+          add_box(j, -1.0, s.x_lower[j], 0.0);
+          add_box(j, 1.0, s.x_upper[j], 0.0);
+        }
+    w.nh = w.nb;
+    if (k >= 1)
+      for (int j = 0; j < NX; ++j)
+        if (s.x_weight[j] > 0) {
+          add_box(j, -1.0, s.x_lower[j], s.x_weight[j]);
+          add_box(j, 1.0, s.x_upper[j], s.x_weight[j]);
+        }
+    const int nc = s.nc;
+    w.nrow = w.nb + nc;
+    for (int c = 0; c < nc; ++c) {
+      w.h[w.nb + c] = s.d[c];
+      w.rho[w.nb + c] = s.d_weight[c];
+      if (!(s.d_weight[c] > 0)) ok = false;
+    }
+    w.ngcols = 0;
+    if (nc > 0) {
+      for (int j = 0; j < NX; ++j)
+        if (s.C.col(j).head(nc).cwiseAbs().maxCoeff() > 0) {
+          w.gc.col(w.ngcols).head(nc) = s.C.col(j).head(nc);
+          w.gcols[w.ngcols++] = j;
+        }
+      if (k < N)
+        for (int j = 0; j < NU; ++j)
+          if (s.D.col(j).head(nc).cwiseAbs().maxCoeff() > 0) {
+            w.gc.col(w.ngcols).head(nc) = s.D.col(j).head(nc);
+            w.gcols[w.ngcols++] = NX + j;
+          }
+    }
     w.lifted = false;
     if constexpr (NX > NU) {
       if (k < N)
@@ -260,26 +315,27 @@ void OcpQpSolver<NX, NU, NC, N>::setup_rows(const Qp& qp, Solution* sol) {
                    s.A.template bottomRows<NU>().isZero(0.0) &&
                    s.B.template bottomRows<NU>().isIdentity(0.0);
     }
-    for (int c = 0; c < s.nc; ++c) {
-      w.h[w.nb + c] = s.d[c];
-      w.rho[w.nb + c] = s.d_weight[c];
-    }
+    // Initial point: margins and L1 slacks at least initial_slack, soft multipliers a
+    // fixed fraction of their weight, hard ones lam t = initial_mu.
+    row_values(k, sol->x[k], sol->u[k], &w.g);
     const double t0 = options_.initial_slack;
-    for (int i = 0; i < w.nrow; ++i) {
-      const double v = row_value(qp, k, i, sol->x[k], sol->u[k]);
-      if (w.rho[i] > 0) {
-        w.s[i] = std::max(v - w.h[i], 0.0) + t0;
-        w.t[i] = w.h[i] + w.s[i] - v;
-        w.lam[i] = options_.soft_multiplier_fraction * w.rho[i];
-        w.lam2[i] = w.rho[i] - w.lam[i];
-      } else {
-        w.s[i] = 0;
-        w.lam2[i] = 0;
-        w.t[i] = std::max(w.h[i] - v, t0);
-        w.lam[i] = options_.initial_mu / w.t[i];
-      }
-    }
+    const int nh = w.nh, ns = w.ns();
+    auto hd = [nh](VecR& v) { return v.head(nh).array(); };
+    auto sf = [nh, ns](VecR& v) { return v.segment(nh, ns).array(); };
+    hd(w.s).setZero();
+    hd(w.lam2).setZero();
+    hd(w.ds).setZero();
+    hd(w.dlam2).setZero();
+    hd(w.ds_aff).setZero();
+    hd(w.dlam2_aff).setZero();
+    hd(w.t) = (hd(w.h) - hd(w.g)).max(t0);
+    hd(w.lam) = options_.initial_mu / hd(w.t);
+    sf(w.s) = (sf(w.g) - sf(w.h)).max(0.0) + t0;
+    sf(w.t) = sf(w.h) + sf(w.s) - sf(w.g);
+    sf(w.lam) = options_.soft_multiplier_fraction * sf(w.rho);
+    sf(w.lam2) = sf(w.rho) - sf(w.lam);
   }
+  return ok;
 }
 
 template <int NX, int NU, int NC, int N>
@@ -332,20 +388,26 @@ bool OcpQpSolver<NX, NU, NC, N>::factorize(const Qp& qp) {
       if (j < NX) w.Qt(j, j) += w.weff[i];
       else w.Rt(j - NX, j - NX) += w.weff[i];
     }
-    for (int c = 0; c < s.nc; ++c) {
-      const double we = w.weff[w.nb + c];
-      for (int a = 0; a < w.nccols; ++a) {
-        const int ia = w.ccols[a];
-        const double wa = we * s.C(c, ia);
-        for (int b = 0; b < w.nccols; ++b) w.Qt(ia, w.ccols[b]) += wa * s.C(c, w.ccols[b]);
+    // + G' diag(weff) G over the used columns of the general rows.
+    const int nc = w.nc();
+    if (nc > 0)
+      for (int a = 0; a < w.ngcols; ++a) {
+        const auto wg = w.gc.col(a).head(nc).array() * w.weff.segment(w.nb, nc).array();
+        const int ja = w.gcols[a];
+        for (int b = 0; b <= a; ++b) {
+          const double v = (wg * w.gc.col(b).head(nc).array()).sum();
+          const int jb = w.gcols[b];  // jb <= ja (columns in increasing order)
+          if (ja < NX) {
+            w.Qt(ja, jb) += v;
+            if (b != a) w.Qt(jb, ja) += v;
+          } else if (jb < NX) {
+            w.St(ja - NX, jb) += v;
+          } else {
+            w.Rt(ja - NX, jb - NX) += v;
+            if (b != a) w.Rt(jb - NX, ja - NX) += v;
+          }
+        }
       }
-      for (int a = 0; a < w.ndcols; ++a) {
-        const int ia = w.dcols[a];
-        const double wa = we * s.D(c, ia);
-        for (int b = 0; b < w.nccols; ++b) w.St(ia, w.ccols[b]) += wa * s.C(c, w.ccols[b]);
-        for (int b = 0; b < w.ndcols; ++b) w.Rt(ia, w.dcols[b]) += wa * s.D(c, w.dcols[b]);
-      }
-    }
   }
   ws_->st[N].P = ws_->st[N].Qt;
   for (int k = N - 1; k >= 0; --k) {
@@ -399,20 +461,9 @@ void OcpQpSolver<NX, NU, NC, N>::solve_newton(const Qp& qp) {
   // LQ gradients: stationarity without the pi terms plus the condensed row terms.
   for (int k = 0; k <= N; ++k) {
     StageWork& w = ws_->st[k];
-    const auto& s = qp.stage[k];
     w.grad_x = w.rx;
     w.grad_u = w.ru;
-    for (int i = 0; i < w.nb; ++i) {
-      const int j = w.idx[i];
-      if (j < NX) w.grad_x[j] += w.sign[i] * w.reff[i];
-      else w.grad_u[j - NX] += w.sign[i] * w.reff[i];
-    }
-    for (int c = 0; c < s.nc; ++c) {
-      const double re = w.reff[w.nb + c];
-      for (int a = 0; a < w.nccols; ++a) w.grad_x[w.ccols[a]] += re * s.C(c, w.ccols[a]);
-      if (k < N)
-        for (int a = 0; a < w.ndcols; ++a) w.grad_u[w.dcols[a]] += re * s.D(c, w.dcols[a]);
-    }
+    add_rows_transposed(k, w.reff, &w.grad_x, &w.grad_u);
   }
   // Backward vector pass.
   ws_->st[N].p = ws_->st[N].grad_x;
@@ -441,51 +492,46 @@ void OcpQpSolver<NX, NU, NC, N>::solve_newton(const Qp& qp) {
 }
 
 template <int NX, int NU, int NC, int N>
-void OcpQpSolver<NX, NU, NC, N>::row_deltas(const Qp& qp, bool affine) {
+void OcpQpSolver<NX, NU, NC, N>::row_deltas(bool affine) {
   for (int k = 0; k <= N; ++k) {
     StageWork& w = ws_->st[k];
-    for (int i = 0; i < w.nrow; ++i) {
-      const double gd = row_value(qp, k, i, w.dx, w.du);
-      if (w.rho[i] > 0) {
-        const double ds = (w.rho1[i] + w.rho2[i] - w.r_s[i] + w.w1[i] * gd) / (w.w1[i] + w.w2[i]);
-        w.ds[i] = ds;
-        w.dlam[i] = w.rho1[i] + w.w1[i] * (gd - ds);
-        w.dlam2[i] = w.rho2[i] - w.w2[i] * ds;
-        w.dt[i] = -w.r_g[i] - gd + ds;
-      } else {
-        w.ds[i] = 0;
-        w.dlam2[i] = 0;
-        w.dlam[i] = w.rho1[i] + w.w1[i] * gd;
-        w.dt[i] = -w.r_g[i] - gd;
-      }
-    }
+    row_values(k, w.dx, w.du, &w.g);
+    const int nh = w.nh, ns = w.ns();
+    auto hd = [nh](VecR& v) { return v.head(nh).array(); };
+    auto sf = [nh, ns](VecR& v) { return v.segment(nh, ns).array(); };
+    hd(w.dlam) = hd(w.rho1) + hd(w.w1) * hd(w.g);
+    hd(w.dt) = -hd(w.r_g) - hd(w.g);
+    sf(w.ds) = (sf(w.rho1) + sf(w.rho2) - sf(w.r_s) + sf(w.w1) * sf(w.g)) / (sf(w.w1) + sf(w.w2));
+    sf(w.dlam) = sf(w.rho1) + sf(w.w1) * (sf(w.g) - sf(w.ds));
+    sf(w.dlam2) = sf(w.rho2) - sf(w.w2) * sf(w.ds);
+    sf(w.dt) = -sf(w.r_g) - sf(w.g) + sf(w.ds);
     if (affine) {
-      w.dt_aff = w.dt;
-      w.dlam_aff = w.dlam;
-      w.ds_aff = w.ds;
-      w.dlam2_aff = w.dlam2;
+      const int n = w.nrow;
+      w.dt_aff.head(n) = w.dt.head(n);
+      w.dlam_aff.head(n) = w.dlam.head(n);
+      w.ds_aff.segment(nh, ns) = w.ds.segment(nh, ns);
+      w.dlam2_aff.segment(nh, ns) = w.dlam2.segment(nh, ns);
     }
   }
 }
 
 template <int NX, int NU, int NC, int N>
 double OcpQpSolver<NX, NU, NC, N>::max_step() const {
-  double a = kInf;  // largest step keeping every pair positive (uncapped)
-  auto limit = [&a](double v, double dv) {
-    if (dv < 0) a = std::min(a, -v / dv);
-  };
+  // Largest step keeping every pair positive (uncapped): 1 / max(-dv / v) over v > 0.
+  double m = 0;
   for (int k = 0; k <= N; ++k) {
     const StageWork& w = ws_->st[k];
-    for (int i = 0; i < w.nrow; ++i) {
-      limit(w.t[i], w.dt[i]);
-      limit(w.lam[i], w.dlam[i]);
-      if (w.rho[i] > 0) {
-        limit(w.s[i], w.ds[i]);
-        limit(w.lam2[i], w.dlam2[i]);
-      }
+    const int n = w.nrow, nh = w.nh, ns = w.ns();
+    if (n == 0) continue;
+    m = std::max(m, (-w.dt.head(n).array() / w.t.head(n).array()).maxCoeff());
+    m = std::max(m, (-w.dlam.head(n).array() / w.lam.head(n).array()).maxCoeff());
+    if (ns > 0) {
+      m = std::max(m, (-w.ds.segment(nh, ns).array() / w.s.segment(nh, ns).array()).maxCoeff());
+      m = std::max(m,
+                   (-w.dlam2.segment(nh, ns).array() / w.lam2.segment(nh, ns).array()).maxCoeff());
     }
   }
-  return a;
+  return m > 0 ? 1.0 / m : kInf;
 }
 
 template <int NX, int NU, int NC, int N>
@@ -531,11 +577,14 @@ QpSummary OcpQpSolver<NX, NU, NC, N>::solve(const Qp& qp, Solution* sol) {
   // removed by the first full Newton step).
   sol->set_zero();
   sol->x[0] = qp.x0;
-  setup_rows(qp, sol);
+  if (!setup_rows(qp, sol)) {
+    summary.termination = QpTermination::kNumericalFailure;  // a soft weight not > 0
+    write_multipliers(qp, sol);
+    return summary;
+  }
   // Complementarity pairs: one per row, two per soft row.
   int pairs = 0;
-  for (int k = 0; k <= N; ++k)
-    for (int i = 0; i < ws_->st[k].nrow; ++i) pairs += ws_->st[k].rho[i] > 0 ? 2 : 1;
+  for (int k = 0; k <= N; ++k) pairs += ws_->st[k].nrow + ws_->st[k].ns();
   const double mtot = std::max(1, pairs);
 
   for (int it = 0;; ++it) {
@@ -552,28 +601,19 @@ QpSummary OcpQpSolver<NX, NU, NC, N>::solve(const Qp& qp, Solution* sol) {
         w.rx += s.S.transpose().lazyProduct(u);
         w.ru = s.S.lazyProduct(x) + s.R.lazyProduct(u) + s.r;
       }
-      for (int i = 0; i < w.nrow; ++i) {
-        const double v = row_value(qp, k, i, x, u);
-        w.r_g[i] = v - w.s[i] + w.t[i] - w.h[i];
-        res_eq = std::max(res_eq, std::abs(w.r_g[i]));
-        mu += w.lam[i] * w.t[i];
-        if (w.rho[i] > 0) {
-          w.r_s[i] = w.rho[i] - w.lam[i] - w.lam2[i];
-          res_stat = std::max(res_stat, std::abs(w.r_s[i]));
-          mu += w.lam2[i] * w.s[i];
-        } else {
-          w.r_s[i] = 0;
+      const int n = w.nrow, nh = w.nh, ns = w.ns();
+      if (n > 0) {
+        row_values(k, x, u, &w.g);
+        w.r_g.head(n) = w.g.head(n) - w.s.head(n) + w.t.head(n) - w.h.head(n);
+        res_eq = std::max(res_eq, w.r_g.head(n).cwiseAbs().maxCoeff());
+        mu += w.lam.head(n).dot(w.t.head(n));
+        if (ns > 0) {
+          auto sf = [nh, ns](VecR& v) { return v.segment(nh, ns).array(); };
+          sf(w.r_s) = sf(w.rho) - sf(w.lam) - sf(w.lam2);
+          res_stat = std::max(res_stat, w.r_s.segment(nh, ns).cwiseAbs().maxCoeff());
+          mu += w.lam2.segment(nh, ns).dot(w.s.segment(nh, ns));
         }
-        if (i < w.nb) {
-          const int j = w.idx[i];
-          if (j < NX) w.rx[j] += w.sign[i] * w.lam[i];
-          else w.ru[j - NX] += w.sign[i] * w.lam[i];
-        } else {
-          const int c = i - w.nb;
-          for (int a = 0; a < w.nccols; ++a) w.rx[w.ccols[a]] += w.lam[i] * s.C(c, w.ccols[a]);
-          if (k < N)
-            for (int a = 0; a < w.ndcols; ++a) w.ru[w.dcols[a]] += w.lam[i] * s.D(c, w.dcols[a]);
-        }
+        add_rows_transposed(k, w.lam, &w.rx, &w.ru);
       }
       if (k >= 1) {
         VecX full = w.rx - sol->pi[k];
@@ -608,37 +648,39 @@ QpSummary OcpQpSolver<NX, NU, NC, N>::solve(const Qp& qp, Solution* sol) {
     // Condensed weights and the predictor right-hand side (r_C = lam t, lam2 s).
     for (int k = 0; k <= N; ++k) {
       StageWork& w = ws_->st[k];
-      for (int i = 0; i < w.nrow; ++i) {
-        w.w1[i] = w.lam[i] / w.t[i];
-        w.rho1[i] = (-w.lam[i] * w.t[i] + w.lam[i] * w.r_g[i]) / w.t[i];
-        if (w.rho[i] > 0) {
-          w.w2[i] = w.lam2[i] / w.s[i];
-          w.rho2[i] = -w.lam2[i];
-          const double den = w.w1[i] + w.w2[i];
-          w.weff[i] = w.w1[i] * w.w2[i] / den;
-          w.reff[i] = w.rho1[i] - w.w1[i] * (w.rho1[i] + w.rho2[i] - w.r_s[i]) / den;
-        } else {
-          w.w2[i] = 0;
-          w.rho2[i] = 0;
-          w.weff[i] = w.w1[i];
-          w.reff[i] = w.rho1[i];
-        }
-      }
+      const int n = w.nrow, nh = w.nh, ns = w.ns();
+      auto al = [n](VecR& v) { return v.head(n).array(); };
+      auto hd = [nh](VecR& v) { return v.head(nh).array(); };
+      auto sf = [nh, ns](VecR& v) { return v.segment(nh, ns).array(); };
+      al(w.w1) = al(w.lam) / al(w.t);
+      al(w.rho1) = al(w.lam) * (al(w.r_g) - al(w.t)) / al(w.t);
+      hd(w.weff) = hd(w.w1);
+      hd(w.reff) = hd(w.rho1);
+      hd(w.w2).setZero();
+      hd(w.rho2).setZero();
+      sf(w.w2) = sf(w.lam2) / sf(w.s);
+      sf(w.rho2) = -sf(w.lam2);
+      sf(w.weff) = sf(w.w1) * sf(w.w2) / (sf(w.w1) + sf(w.w2));
+      sf(w.reff) = sf(w.rho1) - sf(w.w1) * (sf(w.rho1) + sf(w.rho2) - sf(w.r_s)) /
+                                    (sf(w.w1) + sf(w.w2));
     }
     if (!factorize(qp)) {
       summary.termination = QpTermination::kNumericalFailure;
       break;
     }
     solve_newton(qp);
-    row_deltas(qp, true);
+    row_deltas(true);
     const double a_aff = std::min(1.0, max_step());
     double mu_aff = 0;
     for (int k = 0; k <= N; ++k) {
-      const StageWork& w = ws_->st[k];
-      for (int i = 0; i < w.nrow; ++i) {
-        mu_aff += (w.lam[i] + a_aff * w.dlam[i]) * (w.t[i] + a_aff * w.dt[i]);
-        if (w.rho[i] > 0) mu_aff += (w.lam2[i] + a_aff * w.dlam2[i]) * (w.s[i] + a_aff * w.ds[i]);
-      }
+      StageWork& w = ws_->st[k];
+      const int n = w.nrow, nh = w.nh, ns = w.ns();
+      if (n == 0) continue;
+      mu_aff += ((w.lam.head(n) + a_aff * w.dlam.head(n)).array() *
+                 (w.t.head(n) + a_aff * w.dt.head(n)).array()).sum();
+      if (ns > 0)
+        mu_aff += ((w.lam2.segment(nh, ns) + a_aff * w.dlam2.segment(nh, ns)).array() *
+                   (w.s.segment(nh, ns) + a_aff * w.ds.segment(nh, ns)).array()).sum();
     }
     mu_aff /= mtot;
     const double sigma = mu > 0 ? std::pow(std::clamp(mu_aff / mu, 0.0, 1.0), 3) : 0.0;
@@ -646,30 +688,28 @@ QpSummary OcpQpSolver<NX, NU, NC, N>::solve(const Qp& qp, Solution* sol) {
     // Corrector: r_C = lam t + dlam_aff dt_aff - sigma mu.
     for (int k = 0; k <= N; ++k) {
       StageWork& w = ws_->st[k];
-      for (int i = 0; i < w.nrow; ++i) {
-        const double rc1 = w.lam[i] * w.t[i] + w.dlam_aff[i] * w.dt_aff[i] - target;
-        w.rho1[i] = (-rc1 + w.lam[i] * w.r_g[i]) / w.t[i];
-        if (w.rho[i] > 0) {
-          const double rc2 = w.lam2[i] * w.s[i] + w.dlam2_aff[i] * w.ds_aff[i] - target;
-          w.rho2[i] = -rc2 / w.s[i];
-          const double den = w.w1[i] + w.w2[i];
-          w.reff[i] = w.rho1[i] - w.w1[i] * (w.rho1[i] + w.rho2[i] - w.r_s[i]) / den;
-        } else {
-          w.reff[i] = w.rho1[i];
-        }
-      }
+      const int n = w.nrow, nh = w.nh, ns = w.ns();
+      auto al = [n](VecR& v) { return v.head(n).array(); };
+      auto hd = [nh](VecR& v) { return v.head(nh).array(); };
+      auto sf = [nh, ns](VecR& v) { return v.segment(nh, ns).array(); };
+      al(w.rho1) = (al(w.lam) * (al(w.r_g) - al(w.t)) - al(w.dlam_aff) * al(w.dt_aff) + target) /
+                   al(w.t);
+      hd(w.reff) = hd(w.rho1);
+      sf(w.rho2) = -(sf(w.lam2) * sf(w.s) + sf(w.dlam2_aff) * sf(w.ds_aff) - target) / sf(w.s);
+      sf(w.reff) = sf(w.rho1) - sf(w.w1) * (sf(w.rho1) + sf(w.rho2) - sf(w.r_s)) /
+                                    (sf(w.w1) + sf(w.w2));
     }
     solve_newton(qp);
-    row_deltas(qp, false);
+    row_deltas(false);
     const double alpha = std::min(1.0, options_.step_fraction * max_step());
     // A non-finite step (lost definiteness at extreme barrier weights) leaves the last
     // iterate in place and reports the failure.
     bool finite = std::isfinite(alpha) && alpha > 0;
     for (int k = 0; k <= N && finite; ++k) {
       const StageWork& w = ws_->st[k];
+      const int n = w.nrow;
       finite = w.dx.allFinite() && w.du.allFinite() && w.pi_new.allFinite() &&
-               w.dt.head(w.nrow).allFinite() && w.dlam.head(w.nrow).allFinite() &&
-               w.ds.head(w.nrow).allFinite() && w.dlam2.head(w.nrow).allFinite();
+               (w.dt.head(n) + w.dlam.head(n) + w.ds.head(n) + w.dlam2.head(n)).allFinite();
     }
     if (!finite) {
       summary.termination = QpTermination::kNumericalFailure;
@@ -682,14 +722,11 @@ QpSummary OcpQpSolver<NX, NU, NC, N>::solve(const Qp& qp, Solution* sol) {
         sol->pi[k] += alpha * (w.pi_new - sol->pi[k]);
       }
       if (k < N) sol->u[k] += alpha * w.du;
-      for (int i = 0; i < w.nrow; ++i) {
-        w.t[i] += alpha * w.dt[i];
-        w.lam[i] += alpha * w.dlam[i];
-        if (w.rho[i] > 0) {
-          w.s[i] += alpha * w.ds[i];
-          w.lam2[i] += alpha * w.dlam2[i];
-        }
-      }
+      const int n = w.nrow, nh = w.nh, ns = w.ns();
+      w.t.head(n) += alpha * w.dt.head(n);
+      w.lam.head(n) += alpha * w.dlam.head(n);
+      w.s.segment(nh, ns) += alpha * w.ds.segment(nh, ns);
+      w.lam2.segment(nh, ns) += alpha * w.dlam2.segment(nh, ns);
     }
   }
   if (summary.termination == QpTermination::kNumericalFailure ||
