@@ -59,3 +59,13 @@ if(TARGET gust_viz AND TARGET gust_viz_web AND GUST_CHROMIUM AND GUST_NODE AND G
 else()
   message(STATUS "gust_viz: browser test skipped (needs gust_viz, the web build, chromium, node and npm)")
 endif()
+
+# gust_viz over DDS (domains 96-97): gust_topic publishes, /scene.json shows it.
+if(TARGET gust_viz AND TARGET gust_topic)
+  add_executable(gust_viz_dds_tests dds_test.cpp)
+  target_link_libraries(gust_viz_dds_tests PRIVATE GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_viz_dds_tests PRIVATE GUST_VIZ="$<TARGET_FILE:gust_viz>"
+    GUST_TOPIC="$<TARGET_FILE:gust_topic>" GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(gust_viz_dds_tests gust_viz gust_topic)
+  gtest_discover_tests(gust_viz_dds_tests PROPERTIES TIMEOUT 90)
+endif()
