@@ -15,6 +15,7 @@ namespace {
 constexpr int32_t kPosKeyCenter = 1 << 15;  // 16 bits per position axis
 constexpr int32_t kVelKeyCenter = 16;       // 5 bits per velocity axis
 constexpr double kLimitTol = 1e-9;
+constexpr double kDeadCost = std::numeric_limits<double>::infinity();  // g of a rejected node
 
 uint64_t mix(uint64_t x) {  // splitmix64 finaliser
   x ^= x >> 30;
@@ -297,7 +298,7 @@ bool KinodynamicAstar::activate_guide(const CollisionChecker& checker) {
   heap_.clear();
   for (size_t i = 0; i < nodes_.size(); ++i) {
     Node& node = nodes_[i];
-    if (node.closed) continue;
+    if (node.closed || !(node.g < kDeadCost)) continue;
     node.f += lambda * guide_penalty(node.p);
     heap_.push_back({node.f, static_cast<int32_t>(i)});
   }
@@ -393,10 +394,12 @@ int KinodynamicAstar::expand(int32_t index, const std::vector<Primitive>& prims,
       const Node& n = nodes_[static_cast<size_t>(existing)];
       if (n.closed || g1 >= n.g) continue;
     }
-    if (!primitive_free(p, v, a, d, checker)) continue;
+    // The end only: the sub-steps are checked if and when the child is popped.
+    ++collision_checks_;
+    if (!checker.is_free(p1, options_.inflation_radius)) continue;
     double h_time;
     const double h = heuristic(p1, v1, &h_time);
-    const Node child{p1, v1, prim.input, d, g1, g1 + lambda * h, h_time, key, index, false};
+    const Node child{p1, v1, prim.input, d, g1, g1 + lambda * h, h_time, key, index, false, false};
     int32_t at = existing;
     if (existing >= 0) {
       nodes_[static_cast<size_t>(existing)] = child;
@@ -534,6 +537,7 @@ SearchSummary KinodynamicAstar::search(const SearchProblem& problem,
   root.f = options_.heuristic_weight * heuristic(root.p, root.v, &root.h_time);
   root.parent = -1;
   root.closed = false;
+  root.verified = true;
   key_of(root.p, root.v, &root.key);  // the origin's voxel: always in range
   nodes_.push_back(root);
   insert(root.key, 0);
@@ -549,7 +553,17 @@ SearchSummary KinodynamicAstar::search(const SearchProblem& problem,
     const HeapEntry top = heap_.back();
     heap_.pop_back();
     Node& node = nodes_[static_cast<size_t>(top.node)];
-    if (node.closed || top.f != node.f) continue;  // stale entry of an improved node
+    // Stale entry of an improved node, or a node found in collision.
+    if (node.closed || top.f != node.f || !(node.g < kDeadCost)) continue;
+    if (!node.verified) {
+      const Node& parent = nodes_[static_cast<size_t>(node.parent)];
+      if (!primitive_free(parent.p, parent.v, node.input + force_, node.duration, checker)) {
+        node.g = node.f = kDeadCost;  // any later child may claim the cell
+        ++sum.rejected_nodes;
+        continue;
+      }
+      node.verified = true;
+    }
     node.closed = true;
     ++sum.expanded_nodes;
     if (sum.expanded_nodes == options_.guide_after_expansions && !far)

@@ -338,30 +338,54 @@ bool InflatedViewChecker::exact_occupied(const Eigen::Vector3d& p, double radius
       static_cast<int64_t>(mapping::coord_to_key(p.x(), inv_resolution_)) - key_lo_[0], x0 - 1, x1 + 1);
   const int64_t rs = std::max(xp, x0), ls = std::min(xp - 1, x1);
   const int64_t nx = dims_[0];
+  // Squared slab distances along y, once per query (the common small radius).
+  constexpr int kCached = 64;
+  std::array<double, kCached> dy2_cache;
+  const bool cached = hi[1] - lo[1] < kCached;
+  if (cached)
+    for (int32_t y = lo[1]; y <= hi[1]; ++y) {
+      const double dy = slab(p.y(), y, resolution_);
+      dy2_cache[static_cast<size_t>(y - lo[1])] = dy * dy;
+    }
   for (int32_t z = lo[2]; z <= hi[2]; ++z) {
     const double dz = slab(p.z(), z, resolution_);
     const double dz2 = dz * dz;
     if (dz2 > r2) continue;
+    const int64_t plane = dims_[1] * (z - key_lo_[2]) - key_lo_[1];
     for (int32_t y = lo[1]; y <= hi[1]; ++y) {
-      const double dy = slab(p.y(), y, resolution_);
-      const double dzy2 = dz2 + dy * dy;
+      double dy2;
+      if (cached) {
+        dy2 = dy2_cache[static_cast<size_t>(y - lo[1])];
+      } else {
+        const double dy = slab(p.y(), y, resolution_);
+        dy2 = dy * dy;
+      }
+      const double dzy2 = dz2 + dy2;
       if (dzy2 > r2) continue;
-      const int64_t row_index = (y - key_lo_[1]) + dims_[1] * (z - key_lo_[2]);
+      const int64_t row_index = plane + y;
       const uint8_t* left = &near_left_[static_cast<size_t>(row_index * nx)];
       const uint8_t* right = &near_right_[static_cast<size_t>(row_index * nx)];
-      const uint64_t* row = &bits_[static_cast<size_t>(row_index * words_per_row_)];
       int64_t xr = -1, xl = -1;
       if (rs <= x1) {
-        if (right[rs] != kNoNear) xr = rs + right[rs] <= x1 ? rs + right[rs] : -1;
-        else xr = first_set(row, rs + kNoNear, x1);  // farther than the table says
+        if (right[rs] != kNoNear) {
+          xr = rs + right[rs] <= x1 ? rs + right[rs] : -1;
+        } else {  // farther than the table says
+          xr = first_set(&bits_[static_cast<size_t>(row_index * words_per_row_)], rs + kNoNear, x1);
+        }
       }
       if (ls >= x0) {
-        if (left[ls] != kNoNear) xl = ls - left[ls] >= x0 ? ls - left[ls] : -1;
-        else xl = last_set(row, x0, ls - kNoNear);
+        if (left[ls] != kNoNear) {
+          xl = ls - left[ls] >= x0 ? ls - left[ls] : -1;
+        } else {
+          xl = last_set(&bits_[static_cast<size_t>(row_index * words_per_row_)], x0, ls - kNoNear);
+        }
       }
-      for (const int64_t x : {xr, xl}) {
-        if (x < 0) continue;
-        const double dx = slab(p.x(), static_cast<int32_t>(x) + key_lo_[0], resolution_);
+      if (xr >= 0) {
+        const double dx = slab(p.x(), static_cast<int32_t>(xr) + key_lo_[0], resolution_);
+        if (dzy2 + dx * dx <= r2) return true;
+      }
+      if (xl >= 0) {
+        const double dx = slab(p.x(), static_cast<int32_t>(xl) + key_lo_[0], resolution_);
         if (dzy2 + dx * dx <= r2) return true;
       }
     }

@@ -15,7 +15,10 @@
 // position_resolution voxels and velocity_resolution bins; a child in its parent's cell,
 // or in a closed cell, or no cheaper than the open node of its cell, is dropped before its
 // collision check. Every primitive is checked at collision_substeps points per tau (its
-// velocity is linear in time, so checking the end velocity is exact).
+// velocity is linear in time, so checking the end velocity is exact), lazily: a child's
+// end point when it is generated, the rest when it is popped (most children are never
+// expanded); one found in collision then frees its cell for other parents. Only checked
+// primitives are expanded, so the path is checked at every sub-step.
 //
 // Termination:
 //  - from each expanded node within shot_distance of the goal, an analytic shot (the
@@ -95,6 +98,7 @@ struct SearchSummary {
   int expanded_nodes = 0;
   int max_expansions = 0;      // requested cap (SearchOptions::max_expansions)
   int generated_nodes = 0;     // nodes created or improved
+  int rejected_nodes = 0;      // popped, then found in collision between their end points
   bool guided = false;          // the obstacle-aware heuristic term was switched on
   int64_t collision_checks = 0;  // points checked (CollisionChecker::quick_check calls)
   double time_budget_ms = 0.0;   // requested cap
@@ -129,6 +133,7 @@ class KinodynamicAstar {
     uint64_t key;
     int32_t parent;
     bool closed;
+    bool verified;  // the primitive from the parent was checked at every sub-step
   };
   struct HeapEntry {
     double f;
