@@ -6,6 +6,9 @@
 # Paths are relative to the repository root (the processes' working directory).
 # The schema: components/launch/include/gust/launch/launch_config.hpp.
 #
+# The flight's processes run at nice -5 (as root; otherwise at the launch's priority):
+# starved of CPU, the estimator drops poses and the sim's autopilot lands the vehicle.
+#
 # Process names are a contract: docker/compose.yaml has one service per process here.
 name: demo
 domain: 100
@@ -14,18 +17,21 @@ stop_timeout_s: 5
 processes:
   - name: mapping
     app: gust_mapping
+    nice: -5                 # real time: ahead of builds and benchmarks on a loaded machine
     args: [--config, config/mapping.yaml]
     restart: on-failure      # never | on-failure | always
     max_restarts: 3
     required: true
   - name: force_estimator
     app: gust_force_estimator
+    nice: -5
     args: [--config, config/force_estimator.yaml]
     restart: on-failure
     max_restarts: 3
     required: true
   - name: frontend
     app: gust_frontend
+    nice: -5
     args: [--config, config/frontend.yaml]
     restart: on-failure
     max_restarts: 3
@@ -33,19 +39,21 @@ processes:
     required: true
   - name: corridor
     app: gust_corridor
+    nice: -5
     args: [--config, config/corridor.yaml]
     restart: on-failure
     max_restarts: 3
     required: true
   - name: nmpc
     app: gust_nmpc
+    nice: -5
     args: [--config, config/nmpc.yaml]
     restart: on-failure
     max_restarts: 3
     required: true
   - name: record
     app: gust_record
-    args: [-o, build/demo-logs/demo.gustbag, --overwrite]
+    args: [-o, build/demo.gustbag, --overwrite]   # scripts/demo: into its log folder
     restart: never
     required: false
   # The simulator flies the scenario in real time once the components are up; when it
@@ -53,6 +61,7 @@ processes:
   # stops, the launch exiting with the sim's code.
   - name: sim
     app: gust_sim
+    nice: -5
     args: [--scenario, config/scenarios/wind_corridor.yaml, --json]
     restart: never
     required: true

@@ -129,6 +129,7 @@ TEST(LaunchConfig, BadValuesNameTheKeyAndWhatIsAllowed) {
             std::string::npos)
       << backoff;
   EXPECT_NE(error_of(std::string(kMinimal) + "    args: {a: 1}\n").find("key 'processes[0].args'"), std::string::npos);
+  EXPECT_NE(error_of(std::string(kMinimal) + "    nice: -30\n").find("key 'processes[0].nice'"), std::string::npos);
 }
 
 TEST(LaunchConfig, CrossFieldRulesNameTheProcess) {
@@ -200,7 +201,7 @@ name: t
 domain: 42
 dds_profile: config/dds.xml
 processes:
-  - {name: sim, app: gust_sim, args: [--json], ends_launch: true, restart: never, start_delay_s: 2}
+  - {name: sim, app: gust_sim, args: [--json], ends_launch: true, restart: never, start_delay_s: 2, nice: -5}
   - {name: goal, app: gust_topic, args: [pub, goal, '{x: 1}'], dds_args: prepend}
   - {name: shell, command: /bin/sh, args: [-c, 'echo hi']}
   - {name: off, command: /bin/sh, enabled: false}
@@ -216,8 +217,12 @@ processes:
   EXPECT_EQ(specs[1].argv, (std::vector<std::string>{apps + "/gust_topic", "--domain", "42", "--dds-profile", profile,
                                                      "pub", "goal", "{x: 1}"}));
   EXPECT_EQ(specs[2].argv, (std::vector<std::string>{"/bin/sh", "-c", "echo hi"}));
+  EXPECT_EQ(specs[0].final_exit_codes, std::vector<int>{2}) << "an app's bad config is not retried";
+  EXPECT_TRUE(specs[2].final_exit_codes.empty()) << "a command's exit codes mean nothing to the launch";
   EXPECT_TRUE(specs[0].ends_launch);
   EXPECT_EQ(specs[0].start_delay_s, 2.0);
+  EXPECT_EQ(specs[0].nice, -5);
+  EXPECT_EQ(specs[1].nice, 0);
   EXPECT_EQ(specs[0].working_dir, dir_.string());
   EXPECT_EQ(gust::launch::validate(specs), "");
 

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -147,6 +148,19 @@ TEST(Supervisor, OnFailureRestartsUpToTheCapThenGivesUp) {
   EXPECT_GE(r.index_of("[launch] crash exited with code 3; restart 2/2 in 0.02 s"), 0) << "backoff doubles\n"
                                                                                         << r.text();
   EXPECT_GE(r.index_of("[launch] crash exited with code 3; no restart left (2 used); not required"), 0) << r.text();
+}
+
+TEST(Supervisor, AFinalExitCodeIsNeverRestarted) {
+  ProcessSpec misconfigured = sh("misconfigured", "echo 'bad key'; exit 2");
+  misconfigured.restart = RestartPolicy::kAlways;
+  misconfigured.final_exit_codes = {2};
+  SupervisedRun r({sh("worker", kUntilInterrupted), misconfigured});
+  const LaunchSummary s = r.run();
+  EXPECT_EQ(s.termination, LaunchTermination::kRequiredFailed) << r.text();
+  EXPECT_EQ(s.exit_code, 2);
+  EXPECT_EQ(process(s, "misconfigured").starts, 1) << r.text();
+  EXPECT_GE(r.index_of("[launch] misconfigured exited with code 2; not restarted: exit code 2 is final"), 0)
+      << r.text();
 }
 
 TEST(Supervisor, OnFailureRestartsAProcessKilledBySignal) {
@@ -322,6 +336,15 @@ TEST(Supervisor, WorkingDirectoryIsTheSpecs) {
   EXPECT_EQ(r.count("[pwd] /tmp"), 1) << r.text();
 }
 
+TEST(Supervisor, NiceIsAddedToTheChildsPriority) {
+  ProcessSpec lower = sh("lower", "cut -d' ' -f19 /proc/self/stat");  // field 19: nice
+  lower.nice = 3;
+  SupervisedRun r({lower});
+  r.run();
+  const int expected = getpriority(PRIO_PROCESS, 0) + 3;
+  EXPECT_EQ(r.count("[lower] " + std::to_string(std::min(expected, 19))), 1) << r.text();
+}
+
 TEST(Supervisor, ValidateNamesTheProblem) {
   EXPECT_EQ(gust::launch::validate({sh("a", "true"), sh("b", "true")}), "");
   EXPECT_EQ(gust::launch::validate({sh("a", "true"), sh("a", "true")}), "processes[1] 'a': a second process with this name");
@@ -332,6 +355,9 @@ TEST(Supervisor, ValidateNamesTheProblem) {
   ProcessSpec backoff = sh("b", "true");
   backoff.restart_delay_max_s = 0.001;
   EXPECT_EQ(gust::launch::validate({backoff}), "processes[0] 'b': restart_delay_max_s must be >= restart_delay_s");
+  ProcessSpec greedy = sh("g", "true");
+  greedy.nice = -21;
+  EXPECT_EQ(gust::launch::validate({greedy}), "processes[0] 'g': nice -21 must be in [-20, 19]");
 }
 
 TEST(SupervisorDeathTest, UnusableSpecsAbortNamingTheProblem) {

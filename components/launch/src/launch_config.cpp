@@ -180,6 +180,7 @@ LaunchConfig LaunchConfig::load(const ConfigNode& root) {
     p.required = n.get<bool>("required", p.required);
     p.ends_launch = n.get<bool>("ends_launch", p.ends_launch);
     p.start_delay_s = n.get<double>("start_delay_s", p.start_delay_s, non_negative());
+    p.nice = n.get<int>("nice", p.nice, in_range(-20, 19));
     p.enabled = n.get<bool>("enabled", p.enabled);
     c.processes.push_back(std::move(p));
   }
@@ -267,6 +268,8 @@ std::vector<ProcessSpec> make_process_specs(const LaunchConfig& config, const Re
     s.required = p.required;
     s.ends_launch = p.ends_launch;
     s.start_delay_s = p.start_delay_s;
+    s.nice = p.nice;
+    if (!p.app.empty()) s.final_exit_codes = {2};
     specs.push_back(std::move(s));
   }
   return specs;

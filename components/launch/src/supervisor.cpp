@@ -62,6 +62,7 @@ std::string validate(const std::vector<ProcessSpec>& specs) {
     if (!(std::isfinite(s.restart_delay_max_s) && s.restart_delay_max_s >= s.restart_delay_s))
       return where + "restart_delay_max_s must be >= restart_delay_s";
     if (!(std::isfinite(s.start_delay_s) && s.start_delay_s >= 0)) return where + "start_delay_s must be >= 0";
+    if (s.nice < -20 || s.nice > 19) return where + "nice " + std::to_string(s.nice) + " must be in [-20, 19]";
   }
   return {};
 }
@@ -236,6 +237,9 @@ struct Supervisor::Impl {
     const pid_t parent = getpid();
     sigset_t none;
     sigemptyset(&none);
+    const int nice_value = c.spec.nice;
+    const std::string nice_failed = "gust_launch: cannot set nice " + std::to_string(nice_value) +
+                                    " (needs CAP_SYS_NICE): running at the launch's priority\n";
 
     const pid_t pid = fork();
     if (pid < 0) {
@@ -257,6 +261,12 @@ struct Supervisor::Impl {
       if (null_fd >= 0) dup2(null_fd, 0);
       dup2(out[1], 1);
       dup2(out[1], 2);
+      if (nice_value != 0) {
+        errno = 0;
+        if (nice(nice_value) == -1 && errno != 0) {
+          [[maybe_unused]] const ssize_t w = write(2, nice_failed.data(), nice_failed.size());
+        }
+      }
       int err = 0;
       if (dir && chdir(dir) != 0) {
         err = errno;
@@ -344,8 +354,12 @@ struct Supervisor::Impl {
       return;
     }
     const bool failed = code != 0;
+    const bool final_code = WIFEXITED(wait_status) && std::find(c.spec.final_exit_codes.begin(),
+                                                                c.spec.final_exit_codes.end(),
+                                                                code) != c.spec.final_exit_codes.end();
     const bool wants_restart =
-        c.spec.restart == RestartPolicy::kAlways || (c.spec.restart == RestartPolicy::kOnFailure && failed);
+        !final_code &&
+        (c.spec.restart == RestartPolicy::kAlways || (c.spec.restart == RestartPolicy::kOnFailure && failed));
     if (wants_restart && c.summary.restarts < c.spec.max_restarts) {
       ++c.summary.restarts;
       c.state = State::kBackoff;
@@ -359,6 +373,8 @@ struct Supervisor::Impl {
     c.summary.failed_for_good = failed;
     std::string tail;
     if (wants_restart) tail = "; no restart left (" + std::to_string(c.spec.max_restarts) + " used)";
+    if (final_code && c.spec.restart != RestartPolicy::kNever)
+      tail = "; not restarted: exit code " + std::to_string(code) + " is final (a restart would fail the same way)";
     if (c.spec.ends_launch) {
       say(what + tail);
       begin_stop(LaunchTermination::kEndedBy, code, c.spec.name + " " + describe_status(wait_status) + " (it ends the launch)",

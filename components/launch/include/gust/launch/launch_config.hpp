@@ -13,13 +13,16 @@
 //       dds_args: append             # append | prepend | none: where `--domain D
 //                                    # --dds-profile P` go (default: append for an app,
 //                                    # none for a command; prepend for apps with subcommands)
-//       restart: on-failure          # never | on-failure | always (default never)
+//       restart: on-failure          # never | on-failure | always (default never); an
+//                                    # app exiting with 2 (bad config) is not restarted
 //       max_restarts: 5              # per process over the launch
 //       restart_delay_s: 0.5         # first backoff, doubled per restart ...
 //       restart_delay_max_s: 8       # ... up to this
 //       required: true               # fails for good -> the launch stops, exit non-zero
 //       ends_launch: false           # exits -> everything stops, the launch exits with its code
 //       start_delay_s: 0             # start this long after the launch began
+//       nice: 0                      # [-20, 19] added to the launch's nice value (negative:
+//                                    # more CPU when the machine is loaded; needs CAP_SYS_NICE)
 //       enabled: true                # false: not started (e.g. --set record.enabled=false)
 #pragma once
 
@@ -51,6 +54,7 @@ struct ProcessConfig {
   bool required = true;
   bool ends_launch = false;
   double start_delay_s = 0.0;
+  int nice = 0;
   bool enabled = true;
 };
 
@@ -88,7 +92,8 @@ struct ResolveOptions {
 };
 
 // The Supervisor's specs for the enabled processes: `app` resolved to apps_dir/<app>,
-// the DDS arguments placed per dds_args. Throws ConfigError when an app or command is
+// the DDS arguments placed per dds_args; an app's exit code 2 (bad configuration or
+// command line, the Gust apps' convention) is final: it is never restarted. Throws ConfigError when an app or command is
 // missing or not executable, or the profile file is missing, naming the process.
 std::vector<ProcessSpec> make_process_specs(const LaunchConfig& config, const ResolveOptions& options);
 

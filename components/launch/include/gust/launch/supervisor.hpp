@@ -36,6 +36,9 @@ struct ProcessSpec {
   int max_restarts = 5;              // restarts over the whole launch, per process
   double restart_delay_s = 0.5;      // backoff before the first restart, doubled after each
   double restart_delay_max_s = 8.0;  // cap of the backoff
+  // Exit codes no restart can fix (a Gust app's 2: bad configuration or command line):
+  // such an exit is final whatever the policy.
+  std::vector<int> final_exit_codes;
   // A required process that fails for good (non-zero exit or signal, no restart left)
   // stops the launch with a non-zero exit code.
   bool required = true;
@@ -43,6 +46,9 @@ struct ProcessSpec {
   // this process's (e.g. the simulator ending the flight).
   bool ends_launch = false;
   double start_delay_s = 0.0;  // start this long after the launch began
+  // Added to the supervisor's nice value in the child (negative: more CPU under load;
+  // needs CAP_SYS_NICE, else the child says so and runs at the supervisor's priority).
+  int nice = 0;
 };
 
 // First problem with the specs ("processes[2] 'sim': ..."), empty when they are usable.
