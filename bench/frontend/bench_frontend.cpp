@@ -5,12 +5,14 @@
 // JSON object. Never passes or fails on time.
 //
 // Searches run on InflatedViewChecker (built once per map, as the frontend does when a map
-// arrives; its build time is checker_build_ms_*, NOT part of search_ms) and, for comparison, a subset on the
-// per-query OccupancyViewChecker (direct_view_search_ms_median). Both give identical
-// collision answers; the direct subset differs only through the 50 ms time budget.
+// arrives: checker_build_ms_* is its build time, NOT part of search_ms; FrontendComponent
+// keeps one per map and reuses it for every search and map-hit check) and, for
+// comparison, a subset on the per-query OccupancyViewChecker (direct_view_search_ms_*).
+// Both give identical collision answers; the direct view has no GuideGrid (no detour term
+// in the heuristic) and differs through that and the time budget.
 // Timings are wall time with the default 50 ms budget: on a loaded machine more searches
 // hit the budget, so success_rate depends on load too. search_cpu_ms_* is the thread CPU
-// time of the same searches: it tracks the work done, nearly independent of load.
+// time of the same searches: it tracks the work done far better on a shared machine.
 //
 // Solvable: start and goal free at the inflation radius and 6-connected through free
 // voxels (voxel centres free at the inflation radius): a geometric path exists. Goals lie
@@ -164,6 +166,7 @@ struct Figures {
 //                   problems are drawn from one RNG stream)
 //   --problem K     with --forest: only problem K
 //   --no-direct     skip the OccupancyViewChecker subset
+//   --profile-build instrument the InflatedViewChecker builds instead of the searches
 //   --slowest N     print the N searches with the most CPU time
 //   --set KEY=VALUE override a numeric search option (position_resolution, heuristic_weight,
 //                   shot_distance, collision_substeps, tau, time_weight,
@@ -172,7 +175,7 @@ struct Figures {
 struct Args {
   double budget_ms = 0.0;
   int forest = -1, problem = -1, slowest = 8;
-  bool direct = true;
+  bool direct = true, profile_build = false;
   std::vector<std::string> sets;
 };
 
@@ -209,6 +212,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--problem")) args.problem = std::atoi(value());
     else if (!std::strcmp(argv[i], "--slowest")) args.slowest = std::atoi(value());
     else if (!std::strcmp(argv[i], "--no-direct")) args.direct = false;
+    else if (!std::strcmp(argv[i], "--profile-build")) args.profile_build = true;
     else if (!std::strcmp(argv[i], "--set")) args.sets.push_back(value());
     else {
       std::fprintf(stderr, "unknown argument %s\n", argv[i]);
@@ -231,7 +235,7 @@ int main(int argc, char** argv) {
   KinodynamicAstar astar(options);
   const Eigen::Vector3d center(0, 0, 1.5), half(6, 6, 3);  // config/mapping.yaml's window
   Figures all, no_force, with_force, direct;
-  std::vector<double> map_ms, prep_ms, boundary_share;
+  std::vector<double> map_ms, prep_ms, build_cpu_ms, boundary_share;
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> uxy(-5.3, 5.3), uz(0.8, 2.5), uang(-M_PI, M_PI);
   int problem_index = 0;
@@ -252,7 +256,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "forest %d: %s\n", f, error.c_str());
       return 1;
     }
+    if (args.profile_build) GUST_CALLGRIND_START();
+    const double b0 = thread_cpu_ms();
     const InflatedViewChecker fast(*view, options.inflation_radius);
+    build_cpu_ms.push_back(thread_cpu_ms() - b0);
+    if (args.profile_build) GUST_CALLGRIND_STOP();
     const auto t2 = Clock::now();
     map_ms.push_back(ms(t0, t1));
     prep_ms.push_back(ms(t1, t2));
@@ -280,11 +288,11 @@ int main(int argc, char** argv) {
                                    : Eigen::Vector3d::Zero();
         p.start_a = p.nominal_force;  // hovering against it
         SearchResult path;
-        GUST_CALLGRIND_START();
+        if (!args.profile_build) GUST_CALLGRIND_START();
         const double c0 = thread_cpu_ms();
         const SearchSummary s = astar.search(p, fast, &path);
         const double cpu = thread_cpu_ms() - c0;
-        GUST_CALLGRIND_STOP();
+        if (!args.profile_build) GUST_CALLGRIND_STOP();
         all.add(s, cpu, solvable);
         (force_on ? with_force : no_force).add(s, cpu, solvable);
         timed.push_back({cpu, static_cast<double>(s.search_time_us) * 1e-3, f, k, force_on ? 1 : 0,
@@ -316,9 +324,10 @@ int main(int argc, char** argv) {
                 percentile(f.expanded, 0.95), median(f.checks));
   };
   std::printf("maps: %d forests, window %.0fx%.0fx%.0f m at 0.1 m; MapBuilder + serialize + parse median "
-              "%.1f ms; InflatedViewChecker build median %.2f ms max %.2f ms (boundary voxels %.1f %%)\n",
+              "%.1f ms; InflatedViewChecker build median %.2f ms max %.2f ms, thread CPU median %.2f ms "
+              "(boundary label cells %.1f %%)\n",
               static_cast<int>(map_ms.size()), 2 * half.x(), 2 * half.y(), 2 * half.z(), median(map_ms),
-              median(prep_ms), max_of(prep_ms), 100.0 * median(boundary_share));
+              median(prep_ms), max_of(prep_ms), median(build_cpu_ms), 100.0 * median(boundary_share));
   line("all", all);
   line("no force", no_force);
   line("2 m/s^2 force", with_force);
@@ -340,6 +349,7 @@ int main(int argc, char** argv) {
       "\"search_ms_p95_force\": %.4f, \"success_rate_no_force\": %.4f, \"success_rate_force\": %.4f, "
       "\"direct_view_search_ms_median\": %.4f, \"direct_view_search_ms_p95\": %.4f, "
       "\"checker_build_ms_median\": %.3f, \"checker_build_ms_max\": %.3f, "
+      "\"checker_build_cpu_ms_median\": %.3f, "
       "\"map_build_ms_median\": %.3f, \"time_budget_ms\": %.1f, \"force_m_s2\": %.1f}\n",
       median(all.search_ms), percentile(all.search_ms, 0.95), max_of(all.search_ms), median(all.expanded),
       all.rate(), all.problems ? static_cast<double>(all.success_all) / all.problems : 0.0,
@@ -347,6 +357,6 @@ int main(int argc, char** argv) {
       max_of(all.cpu_ms), percentile(all.expanded, 0.95), median(all.checks),
       median(no_force.search_ms), median(with_force.search_ms), percentile(with_force.search_ms, 0.95),
       no_force.rate(), with_force.rate(), median(direct.search_ms), percentile(direct.search_ms, 0.95),
-      median(prep_ms), max_of(prep_ms), median(map_ms), options.time_budget_ms, kForce);
+      median(prep_ms), max_of(prep_ms), median(build_cpu_ms), median(map_ms), options.time_budget_ms, kForce);
   return 0;
 }

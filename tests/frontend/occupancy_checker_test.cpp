@@ -226,7 +226,7 @@ TEST(OccupancyViewChecker, MapIsAtLeastAsConservativeAsTheTrees) {
 
 TEST(OccupancyViewChecker, SearchOnARealMapIsCollisionFree) {
   KinodynamicAstar astar(SearchOptions{});
-  int solved = 0;
+  int solved = 0, rejected = 0;
   for (uint64_t seed = 10; seed < 16; ++seed) {
     const ForestMap m = make_map(seed);
     InflatedViewChecker checker(m.view, astar.options().inflation_radius);
@@ -246,8 +246,12 @@ TEST(OccupancyViewChecker, SearchOnARealMapIsCollisionFree) {
     for (double t = 0; t <= path.duration(); t += 0.01)
       ASSERT_TRUE(brute_free(m, path.sample(t).p, 0.24)) << "seed " << seed << " t " << t;
     ++solved;
+    rejected += s.rejected_nodes;
   }
   EXPECT_EQ(solved, 6);
+  // Sub-steps are checked lazily (when a node is popped): some nodes were generated with a
+  // free end and rejected later, and the paths above are still free at every sub-step.
+  EXPECT_GT(rejected, 0);
 }
 
 }  // namespace

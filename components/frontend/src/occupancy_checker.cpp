@@ -122,6 +122,7 @@ struct LabelTransform {
                   GuideGrid* guide) {
     const int64_t nx = dims[0], ny = dims[1], nz = dims[2];
     const int64_t W = sub * nx, H = sub * ny, D = sub * nz;
+    const int64_t sub_shift = sub == 2 ? 1 : 0;  // sub is 1 or 2
     const T tcap = static_cast<T>(cap);
     const auto sq_cap = [&](int64_t g) { return static_cast<T>(std::min(cap, g * g)); };
     // gap^2 tables per cell-in-voxel q and voxel offset d in [-reach, reach].
@@ -146,7 +147,7 @@ struct LabelTransform {
       T* out_n = &a_near[static_cast<size_t>(r * W)];
       T* out_f = &a_far[static_cast<size_t>(r * W)];
       for (int64_t j = 0; j < W; ++j) {
-        const int64_t x = j / sub, q = j % sub;
+        const int64_t x = j >> sub_shift, q = j & (sub - 1);
         T n = tcap, f = tcap;
         for (const int64_t d : {-static_cast<int64_t>(left[x]), static_cast<int64_t>(right[x])}) {
           if (d < -reach || d > reach) continue;
@@ -163,7 +164,7 @@ struct LabelTransform {
     std::vector<uint8_t> b_used(static_cast<size_t>(H * nz), 0);
     for (int64_t z = 0; z < nz; ++z)
       for (int64_t jy = 0; jy < H; ++jy) {
-        const int64_t y = jy / sub, q = jy % sub;
+        const int64_t y = jy >> sub_shift, q = jy & (sub - 1);
         T* out_n = &b_near[static_cast<size_t>((z * H + jy) * W)];
         T* out_f = &b_far[static_cast<size_t>((z * H + jy) * W)];
         for (int64_t d = -reach; d <= reach; ++d) {
@@ -186,11 +187,11 @@ struct LabelTransform {
     std::vector<T> c_near(static_cast<size_t>(W)), c_far(static_cast<size_t>(W));
     std::vector<uint8_t> l(static_cast<size_t>(W));
     size_t count = 0;
-    const int64_t cf = 2 * sub;  // label cells per guide cell edge
+    const int64_t cf_shift = sub_shift + 1;  // label cells per guide cell edge: 2 sub
     const int64_t gx = guide->dims[0], gy = guide->dims[1];
     for (int64_t jz = 0; jz < D; ++jz)
       for (int64_t jy = 0; jy < H; ++jy) {
-        const int64_t z = jz / sub, q = jz % sub;
+        const int64_t z = jz >> sub_shift, q = jz & (sub - 1);
         bool used = false;
         for (int64_t d = -reach; d <= reach; ++d) {
           const int64_t oz = z + d;
@@ -209,7 +210,8 @@ struct LabelTransform {
           if (gf < tcap)
             for (int64_t j = 0; j < W; ++j) c_far[static_cast<size_t>(j)] = std::min<T>(c_far[static_cast<size_t>(j)], static_cast<T>(in_f[j] + gf));
         }
-        uint8_t* guide_row = &guide->passable[static_cast<size_t>(gx * (jy / cf + gy * (jz / cf)))];
+        uint8_t* guide_row =
+            &guide->passable[static_cast<size_t>(gx * ((jy >> cf_shift) + gy * (jz >> cf_shift)))];
         if (!used) {  // nothing within reach: all kFree (0)
           std::fill(guide_row, guide_row + gx, uint8_t{1});
           continue;
@@ -219,14 +221,25 @@ struct LabelTransform {
           l[static_cast<size_t>(j)] = static_cast<uint8_t>((c_near[static_cast<size_t>(j)] < tcap) +
                                                            (c_far[static_cast<size_t>(j)] < tblock));
         const size_t base = static_cast<size_t>((jz * H + jy) * W);
-        for (int64_t j = 0; j < W; ++j)
-          if (l[static_cast<size_t>(j)] == 0) guide_row[j / cf] = 1;
-        for (int64_t j = 0; j < W; ++j) {
-          const uint8_t v = l[static_cast<size_t>(j)];
-          if (!v) continue;
-          count += v == kBoundaryLabel;
-          const size_t i = base + static_cast<size_t>(j);
-          (*labels)[i >> 2] = static_cast<uint8_t>((*labels)[i >> 2] | (v << (2 * (i & 3))));
+        for (int64_t c = 0; c < gx; ++c) {
+          uint8_t free_cell = 0;
+          for (int64_t j = c << cf_shift; j < std::min(W, (c + 1) << cf_shift); ++j)
+            free_cell |= l[static_cast<size_t>(j)] == 0;
+          guide_row[c] = static_cast<uint8_t>(guide_row[c] | free_cell);
+        }
+        for (int64_t j = 0; j < W; ++j) count += l[static_cast<size_t>(j)] == kBoundaryLabel;
+        if (base % 4 == 0 && W % 4 == 0) {  // whole bytes
+          uint8_t* out = &(*labels)[base >> 2];
+          for (int64_t b = 0; b < W / 4; ++b) {
+            const uint8_t* q = &l[static_cast<size_t>(4 * b)];
+            out[b] = static_cast<uint8_t>(q[0] | (q[1] << 2) | (q[2] << 4) | (q[3] << 6));
+          }
+        } else {
+          for (int64_t j = 0; j < W; ++j) {
+            const uint8_t v = l[static_cast<size_t>(j)];
+            const size_t i = base + static_cast<size_t>(j);
+            (*labels)[i >> 2] = static_cast<uint8_t>((*labels)[i >> 2] | (v << (2 * (i & 3))));
+          }
         }
       }
     *boundary = count;

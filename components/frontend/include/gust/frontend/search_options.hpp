@@ -75,9 +75,9 @@ struct SearchOptions {
   // gives each cell its path length around obstacles, and guide_weight x (that length -
   // the grid's straight-line length) x time_weight / max_vel is added to h (the open list
   // is re-keyed once). Easy searches never pay for it; hard ones (the goal behind a
-  // cluster of obstacles) stop filling the pocket in front of it: on the forest bench
-  // the p95 of expanded nodes fell from 651 to 293. Cells the breadth-first search did not
-  // reach are tried last. 0 disables. Key `guide_after_expansions`, >= 0.
+  // cluster of obstacles) stop filling the pocket in front of it (on the forest bench it
+  // halved the p95 of expanded nodes). Cells the breadth-first search did not reach are
+  // tried last. 0 disables. Key `guide_after_expansions`, >= 0.
   int guide_after_expansions = 100;
   // Weight of the detour term (1 = the time a detour costs at max_vel). Key
   // `guide_weight`, > 0.
