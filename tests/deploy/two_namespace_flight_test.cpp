@@ -1,0 +1,225 @@
+// The multi-host deployment without Docker: two network namespaces joined by a veth pair
+// stand for the vehicle computer (gust_sim, gust_force_estimator, gust_mapping) and a
+// second computer (gust_frontend, gust_corridor, gust_nmpc, the goal), each process
+// started with its docker/compose.yaml command and config/dds/network.xml (UDP only), as
+// `GUST_DDS_PROFILE=network docker-compose --profile sim up` would on two hosts. The sim
+// must report the goal reached without a collision, the veth must have carried the
+// traffic both ways, and every service's compose healthcheck must pass mid-flight.
+//
+// Needs root (CI runs as root): otherwise it FAILS saying so, it never passes silently.
+// Domain 88.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <regex>
+#include <set>
+#include <thread>
+
+#include "compose_file.hpp"
+#include "netns.hpp"
+
+namespace {
+
+using gust::deploy::ComposeService;
+using gust::deploy::NetnsPair;
+using gust::testing::ChildProcess;
+
+const std::string kSource = GUST_SOURCE_DIR;
+constexpr int kDomain = 88;
+
+// The last line of a process's output that is a JSON object (the sim's --json summary).
+std::string json_summary(const std::string& output) {
+  std::string found;
+  std::stringstream ss(output);
+  std::string line;
+  while (std::getline(ss, line))
+    if (!line.empty() && line.front() == '{' && line.back() == '}') found = line;
+  return found;
+}
+
+// A scalar field of a flat JSON object, as text ("" if absent).
+std::string json_field(const std::string& json, const std::string& key) {
+  const std::regex re("\"" + key + "\":(\"([^\"]*)\"|[^,}]*)");
+  std::smatch m;
+  if (!std::regex_search(json, m, re)) return "";
+  return m[2].matched ? m.str(2) : m.str(1);
+}
+
+std::string tail(const std::string& s, size_t lines) {
+  size_t pos = s.size();
+  for (size_t n = 0; n <= lines && pos != std::string::npos && pos > 0; ++n) pos = s.rfind('\n', pos - 1);
+  return pos == std::string::npos ? s : s.substr(pos + 1);
+}
+
+struct Running {
+  std::string name, ns;
+  std::unique_ptr<ChildProcess> process;
+};
+
+TEST(TwoNamespaceFlight, ComposeServicesOnTwoHostsReachTheGoal) {
+  const std::string why = NetnsPair::unavailable_reason();
+  if (!why.empty()) FAIL() << "the two-namespace flight cannot run on this machine: " << why;
+  NetnsPair::remove_leftovers();
+
+  const std::string work = ::testing::TempDir() + "gust_deploy_flight_" + std::to_string(getpid());
+  mkdir(work.c_str(), 0755);
+  const auto services = gust::deploy::load_compose(
+      kSource + "/docker/compose.yaml",
+      {{"GUST_DOMAIN", std::to_string(kDomain)}, {"GUST_DDS_PROFILE", "network"}, {"GUST_LOG_LEVEL", "info"}});
+  auto service = [&](const std::string& name) -> const ComposeService& {
+    for (const auto& s : services)
+      if (s.name == name) return s;
+    throw std::runtime_error("docker/compose.yaml has no service " + name);
+  };
+  // The image's paths on this host: config through the service's bind mounts, named
+  // volumes under the work folder; apps from this build (PATH, as in the image).
+  auto host_argv = [&](const ComposeService& s, std::vector<std::string> argv) {
+    for (auto& a : argv) {
+      if (a.rfind("/opt/gust/", 0) == 0 || a.rfind("/var/lib/gust/", 0) == 0) {
+        const std::string h = gust::deploy::host_path(s, a, work);
+        if (h.empty()) throw std::runtime_error(s.name + ": " + a + " is not under a mount");
+        a = h;
+      }
+    }
+    return argv;
+  };
+  const std::string path = std::string(GUST_APPS_DIR) + ":" + (std::getenv("PATH") ? std::getenv("PATH") : "");
+  setenv("PATH", path.c_str(), 1);
+  const std::string profile =
+      gust::deploy::host_path(service("sim"), service("sim").environment.at("FASTRTPS_DEFAULT_PROFILES_FILE"));
+  ASSERT_EQ(profile, kSource + "/config/dds/network.xml");
+  setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
+
+  NetnsPair net(kDomain);
+  std::cout << "namespaces " << net.a() << " (" << net.address_a() << ") and " << net.b() << " ("
+            << net.address_b() << ")\n";
+
+  std::vector<Running> running;
+  auto start = [&](const std::string& name, const std::string& ns) {
+    const ComposeService& s = service(name);
+    running.push_back(Running{name, ns,
+                              std::make_unique<ChildProcess>(net.in(ns, host_argv(s, s.command)),
+                                                             work + "/" + name + ".log")});
+    return running.back().process.get();
+  };
+  auto report = [&] {
+    std::string r;
+    for (const auto& p : running) r += "\n--- " + p.name + " (" + p.ns + "):\n" + tail(p.process->output(), 6);
+    return r;
+  };
+
+  // The vehicle: sensors, estimator, map. The other host: planning and control, the goal.
+  for (const std::string name : {"mapping", "force_estimator"}) start(name, net.a());
+  for (const std::string name : {"frontend", "corridor", "nmpc"}) start(name, net.b());
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // components' readers up first
+  const auto t0 = std::chrono::steady_clock::now();
+  ChildProcess* sim = start("sim", net.a());
+  start("goal", net.b());
+
+  // Mid-flight, every running service's compose healthcheck in its namespace.
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  std::vector<std::pair<std::string, std::unique_ptr<ChildProcess>>> checks;
+  for (const auto& p : running) {
+    const ComposeService& s = service(p.name);
+    ASSERT_GE(s.healthcheck.size(), 2u) << p.name;
+    std::vector<std::string> argv;
+    if (s.healthcheck[0] == "CMD-SHELL") {
+      argv = {"/bin/sh", "-c", s.healthcheck[1]};
+    } else {
+      argv = host_argv(s, std::vector<std::string>(s.healthcheck.begin() + 1, s.healthcheck.end()));
+    }
+    checks.emplace_back(p.name,
+                        std::make_unique<ChildProcess>(net.in(p.ns, argv), work + "/health_" + p.name + ".log"));
+  }
+  std::map<std::string, int> health;
+  for (auto& [name, check] : checks) health[name] = check->wait(30.0);
+
+  const int sim_rc = sim->wait(120.0);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(sim_rc, 0) << "gust_sim did not finish within 120 s" << report();
+  for (const auto& p : running) {
+    if (p.process.get() != sim) {
+      EXPECT_EQ(p.process->wait(0.05), -1) << p.name << " ended during the flight" << report();
+    }
+  }
+
+  const std::string summary = json_summary(sim->output());
+  std::cout << "sim summary: " << summary << "\nflight wall time " << wall_s << " s\n";
+  RecordProperty("wall_time_s", std::to_string(wall_s));
+  RecordProperty("summary", summary);
+  ASSERT_FALSE(summary.empty()) << "no JSON summary" << report();
+  EXPECT_EQ(json_field(summary, "end_reason"), "goal_reached") << summary << report();
+  EXPECT_EQ(json_field(summary, "collision"), "false") << summary;
+  EXPECT_EQ(json_field(summary, "goals_reached"), "1") << summary;
+  EXPECT_EQ(json_field(summary, "goals_total"), "1") << summary;
+
+  // Everything crossed the veth: odometry, forces and maps one way, setpoints and the goal
+  // the other (a flight is megabytes).
+  const long long tx = net.veth_bytes(net.a(), "tx_bytes");
+  const long long rx = net.veth_bytes(net.a(), "rx_bytes");
+  std::cout << "veth of " << net.a() << ": tx " << tx << " B, rx " << rx << " B\n";
+  EXPECT_GT(tx, 500000) << "the vehicle sent too little to the other host";
+  EXPECT_GT(rx, 100000) << "the other host sent too little to the vehicle";
+
+  for (auto& [name, check] : checks)
+    EXPECT_EQ(health[name], 0) << "healthcheck of " << name << " failed:\n" << check->output();
+  EXPECT_EQ(health.size(), 7u) << "healthchecks ran for " << health.size() << " services";
+
+  // Components stop cleanly on SIGTERM (docker stop) with their counters logged.
+  for (auto& p : running) {
+    if (p.process.get() == sim) continue;
+    EXPECT_EQ(p.process->stop(), 0) << p.name << "\n" << tail(p.process->output(), 5);
+  }
+}
+
+// The namespaces are gone once the test object is: also after a failure inside.
+TEST(TwoNamespaceFlight, NamespacesAreRemovedEvenWhenTheTestFails) {
+  const std::string why = NetnsPair::unavailable_reason();
+  if (!why.empty()) FAIL() << "cannot run: " << why;
+  std::string a, b;
+  try {
+    NetnsPair net(89);
+    a = net.a();
+    b = net.b();
+    ASSERT_NE(NetnsPair::list().find(a), std::string::npos);
+    // Each end is up with its address, in its own namespace only.
+    const std::string ip = gust::deploy::ip_binary();
+    std::string out;
+    EXPECT_EQ(gust::deploy::run_command({ip, "-n", a, "-o", "addr", "show", "dev", a}, &out), 0) << out;
+    EXPECT_NE(out.find(net.address_a() + "/24"), std::string::npos) << out;
+    EXPECT_EQ(gust::deploy::run_command({ip, "-n", b, "-o", "link", "show", "dev", b}, &out), 0) << out;
+    EXPECT_NE(out.find("state UP"), std::string::npos) << out;
+    EXPECT_NE(gust::deploy::run_command({ip, "-o", "link", "show", "dev", a}, &out), 0) << "in the root namespace";
+    throw std::runtime_error("a failing test body");
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "a failing test body");
+  }
+  const std::string left = NetnsPair::list();
+  EXPECT_EQ(left.find(a), std::string::npos) << left;
+  EXPECT_EQ(left.find(b), std::string::npos) << left;
+}
+
+// A previous run killed before its cleanup (same names, a pid that no longer runs) is
+// cleaned up by the next one.
+TEST(TwoNamespaceFlight, LeftoversOfADeadRunAreRemoved) {
+  const std::string why = NetnsPair::unavailable_reason();
+  if (!why.empty()) FAIL() << "cannot run: " << why;
+  const std::string ip = gust::deploy::ip_binary();
+  // A pid that cannot be running: above the kernel's pid_max (at most 2^22).
+  const std::string stale = std::string(NetnsPair::kPrefix) + "99999999a";
+  ASSERT_EQ(gust::deploy::run_command({ip, "netns", "add", stale}), 0);
+  ASSERT_EQ(gust::deploy::run_command({ip, "link", "add", stale, "type", "veth", "peer", "name",
+                                       std::string(NetnsPair::kPrefix) + "99999999b"}),
+            0);
+  NetnsPair::remove_leftovers();
+  EXPECT_EQ(NetnsPair::list().find(stale), std::string::npos) << NetnsPair::list();
+  std::string links;
+  gust::deploy::run_command({ip, "-o", "link", "show"}, &links);
+  EXPECT_EQ(links.find(stale), std::string::npos) << links;
+}
+
+}  // namespace
