@@ -27,7 +27,8 @@ struct Polytope {
   // The seed segment this polytope was built around; it lies inside with a margin.
   Eigen::Vector3d seed_start = Eigen::Vector3d::Zero();
   Eigen::Vector3d seed_end = Eigen::Vector3d::Zero();
-  // The inscribed ellipsoid the last FIRI round produced (inside the polytope).
+  // An ellipsoid inside the polytope: its MVIE when the last round solved it (kMvie, or
+  // final_mvie), else the metric of the result's round shrunk about its centre to fit.
   Ellipsoid ellipsoid;
   double volume_m3 = 0.0;  // exact volume of the polytope
 

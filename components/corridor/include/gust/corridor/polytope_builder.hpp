@@ -1,4 +1,4 @@
-// One large obstacle-free convex polytope around a seed segment (FIRI-style).
+// One large obstacle-free convex polytope around a seed segment (FIRI-style separation).
 //
 //   1. Local box B = AABB(seed) grown by box_half_extent; obstacle points are cropped to B
 //      (through a PointGrid or a linear scan). The polytope's box faces are B shrunk by the
@@ -14,9 +14,19 @@
 //      see polytope_builder.cpp), shifted by r towards the seed (a . x <= a . p - r, |a| = 1)
 //      so that p's ball of radius r is outside; if the shift would cost the seed margin the
 //      normal is blended towards the seed-to-point direction, which always keeps it. Drop
-//      every point whose r-ball that halfspace excludes; repeat until none remain. Then the
-//      MVIE of (box faces + those halfspaces) gives E_k. Stop after max_iterations rounds or
-//      when vol(E_k) grows by less than convergence_tolerance.
+//      every point whose r-ball that halfspace excludes; repeat until none remain.
+//      E_k (options.metric):
+//       kInertia (default): every round's polytope is reduced exactly (step 5) and measured;
+//         E_k is the inertia ellipsoid of the largest polytope so far with its semi-axes
+//         raised to the current inertia power. A round growing the volume by less than
+//         convergence_tolerance moves to the next power; one such stall per power in a row
+//         ends the loop (kConverged). The result is the largest round's polytope: any
+//         number of rounds is safe and never loses volume.
+//       kMvie (classic FIRI): E_k is the MVIE of (box faces + the round's halfspaces); stop
+//         after max_iterations rounds or when vol(E_k) grows by less than
+//         convergence_tolerance; the last round's polytope is the result.
+//      Either way every candidate polytope comes from the same separation, so the seed
+//      margin and the obstacle clearance hold exactly for the result.
 //   5. Redundant halfspaces (not a facet) are removed exactly (ConvexPolyhedron). If more
 //      than max_halfspaces remain, the whole build is redone with the box shrunk by 0.75
 //      (fewer points, fewer halfspaces) up to 3 times; if still above, the polytope is kept
