@@ -25,3 +25,13 @@ if(GUST_HAVE_FLIGHT_APPS)
   add_dependencies(gust_launch_flight_tests ${GUST_FLIGHT_APPS})
   gtest_discover_tests(gust_launch_flight_tests PROPERTIES TIMEOUT 150 RESOURCE_LOCK gust_realtime_flight)
 endif()
+
+# The gust_launch app on /bin/sh launch files.
+if(TARGET gust_launch)
+  add_executable(gust_launch_app_tests gust_launch_app_test.cpp)
+  target_link_libraries(gust_launch_app_tests PRIVATE GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_launch_app_tests PRIVATE GUST_LAUNCH="$<TARGET_FILE:gust_launch>"
+    GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(gust_launch_app_tests gust_launch)
+  gtest_discover_tests(gust_launch_app_tests PROPERTIES TIMEOUT 60)
+endif()
