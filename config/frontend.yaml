@@ -33,6 +33,7 @@ search:
   max_expansions: 20000
 replan:
   force_dead_band: 0.5        # m/s^2 per axis: smaller components count as 0
+  force_dead_band_hysteresis: 0.25 # m/s^2: an axis past the band returns to 0 below 0.25
   force_replan_threshold: 0.5 # m/s^2 per axis change from the path's force
   force_jump_stop: 10.0       # m/s^2 per axis jump between estimates -> HOLD
   tracking_replan_distance: 1.0   # m, reference vs prediction
