@@ -206,7 +206,7 @@ struct Supervisor::Impl {
   }
 
   // Starts c; false (with a message) when it could not be started at all.
-  bool start(Child& c, Clock::time_point now) {
+  bool start(Child& c) {
     if (c.log_fd < 0 && !options.log_dir.empty()) {
       const std::string path = options.log_dir + "/" + c.spec.name + ".log";
       c.log_fd = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -306,7 +306,6 @@ struct Supervisor::Impl {
     std::string cmd;
     for (const auto& a : c.spec.argv) cmd += (cmd.empty() ? "" : " ") + a;
     say("started " + c.spec.name + " (pid " + std::to_string(pid) + "): " + cmd);
-    (void)now;
     return true;
   }
 
@@ -443,7 +442,7 @@ struct Supervisor::Impl {
       if (!stopping) {
         for (auto& c : children) {
           if ((c.state != State::kPending && c.state != State::kBackoff) || c.next_start > now) continue;
-          if (!start(c, now)) {
+          if (!start(c)) {
             c.state = State::kDone;
             c.summary.failed_for_good = true;
             if (c.spec.required || c.spec.ends_launch) {
