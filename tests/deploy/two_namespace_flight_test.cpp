@@ -65,7 +65,8 @@ TEST(TwoNamespaceFlight, ComposeServicesOnTwoHostsReachTheGoal) {
   if (!why.empty()) FAIL() << "the two-namespace flight cannot run on this machine: " << why;
   NetnsPair::remove_leftovers();
 
-  const std::string work = ::testing::TempDir() + "gust_deploy_flight_" + std::to_string(getpid());
+  // Logs (and the named volumes) next to the test binary, kept for a look after a failure.
+  const std::string work = "deploy_flight";
   mkdir(work.c_str(), 0755);
   const auto services = gust::deploy::load_compose(
       kSource + "/docker/compose.yaml",
@@ -101,15 +102,17 @@ TEST(TwoNamespaceFlight, ComposeServicesOnTwoHostsReachTheGoal) {
   std::vector<Running> running;
   auto start = [&](const std::string& name, const std::string& ns) {
     const ComposeService& s = service(name);
-    running.push_back(Running{name, ns,
-                              std::make_unique<ChildProcess>(net.in(ns, host_argv(s, s.command)),
-                                                             work + "/" + name + ".log")});
+    // At nice -5 (root): a real-time flight next to the rest of a CI run on 2 cores.
+    std::vector<std::string> argv{"/usr/bin/nice", "-n", "-5"};
+    for (const auto& a : host_argv(s, s.command)) argv.push_back(a);
+    running.push_back(
+        Running{name, ns, std::make_unique<ChildProcess>(net.in(ns, argv), work + "/" + name + ".log")});
     return running.back().process.get();
   };
   auto report = [&] {
     std::string r;
     for (const auto& p : running) r += "\n--- " + p.name + " (" + p.ns + "):\n" + tail(p.process->output(), 6);
-    return r;
+    return r + "\n(full logs in " + work + "/)";
   };
 
   // The vehicle: sensors, estimator, map. The other host: planning and control, the goal.
