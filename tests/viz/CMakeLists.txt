@@ -21,6 +21,7 @@ if(TARGET gust_viz_component)
   add_executable(gust_viz_component_tests component_test.cpp)
   target_link_libraries(gust_viz_component_tests PRIVATE gust_viz_component gust_mapping_lib yaml-cpp
     GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_viz_component_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(gust_viz_component_tests)
 endif()
 

@@ -184,3 +184,40 @@ TEST(PlannerStateNames, MatchTheIdl) {
   EXPECT_STREQ(to_string(msg::PLANNER_REPLAN), "REPLAN");
   EXPECT_STREQ(to_string(msg::SIM_COLLISION), "COLLISION");
 }
+
+// The report's world from the wind_corridor scenario and a trace of any sample type.
+#include "gust/viz/scenario_report.hpp"
+
+namespace {
+struct OtherSample {  // the shape of closed_loop::TraceSample
+  double t_s = 0.0;
+  Eigen::Vector3d position{0, 0, 0}, velocity{0, 0, 0}, a_cmd{0, 0, 0}, force_true{0, 0, 0}, force_est{0, 0, 0};
+  double clearance_m = 0.0;
+};
+}  // namespace
+
+TEST(ScenarioReport, WorldAndSamplesConvert) {
+  const auto s = sim::load_scenario_file(GUST_SOURCE_DIR "/config/scenarios/wind_corridor.yaml");
+  const ReportWorld w = report_world(s);
+  EXPECT_EQ(w.scenario, "wind_corridor");
+  ASSERT_EQ(w.boxes.size(), s.world.boxes.size());
+  ASSERT_GE(w.boxes.size(), 4u);  // two walls, two gate boxes
+  ASSERT_EQ(w.cylinders.size(), s.world.cylinders.size());
+  EXPECT_EQ(w.cylinders[0].center, s.world.cylinders[0].center);
+  EXPECT_EQ(w.boxes[2].half_extents, s.world.boxes[2].half_extents);
+  ASSERT_EQ(w.zones.size(), 1u);
+  EXPECT_EQ(w.zones[0].name, "wind");
+  EXPECT_EQ(w.zones[0].max, Eigen::Vector3d(12, 6, 4));
+  ASSERT_EQ(w.goals.size(), 1u);
+  EXPECT_EQ(w.goals[0], Eigen::Vector3d(18, 0, 1.2));
+  std::vector<OtherSample> trace(2);
+  trace[1].t_s = 0.1;
+  trace[1].a_cmd = {0, -1, 0};
+  trace[1].clearance_m = 0.4;
+  const auto samples = to_report_samples(trace);
+  ASSERT_EQ(samples.size(), 2u);
+  EXPECT_EQ(samples[1].a_cmd, Eigen::Vector3d(0, -1, 0));
+  EXPECT_DOUBLE_EQ(samples[1].clearance_m, 0.4);
+  const std::string html = render_report({}, {ReportTrace{"proposed", std::nullopt, 1, true, "", samples}}, w);
+  EXPECT_NE(html.find("class=\"figure traj\""), std::string::npos);
+}

@@ -81,6 +81,17 @@ struct ReportOptions {
   std::string subtitle;
 };
 
+// Copies any range of samples with the fields of ReportSample (t_s, position, velocity,
+// a_cmd, force_true, force_est, clearance_m), e.g. closed_loop::TrialResult::trace, without
+// this library depending on the producer.
+template <class Samples>
+std::vector<ReportSample> to_report_samples(const Samples& samples) {
+  std::vector<ReportSample> out;
+  for (const auto& s : samples)
+    out.push_back(ReportSample{s.t_s, s.position, s.velocity, s.a_cmd, s.force_true, s.force_est, s.clearance_m});
+  return out;
+}
+
 // The HTML text.
 std::string render_report(const std::vector<ReportRow>& rows, const std::vector<ReportTrace>& traces,
                           const ReportWorld& world, const ReportOptions& options = {});
