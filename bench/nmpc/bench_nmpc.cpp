@@ -7,6 +7,8 @@
 //
 //   gust_bench_nmpc [--scenarios S] [--cycles C] [--seed X] [--dump DIR] [--dump-max M]
 //                   [--verbose]   (per-cycle iterations and times on stderr)
+//                   [--qp-initial-mu X] [--qp-initial-slack X] [--qp-soft-fraction X]
+//                   (QpOptions of the interior point's starting point, for tuning)
 //
 // --dump DIR writes the first M (default 50) RTI QPs to DIR/qp_<scenario>_<cycle>.txt
 // in the format of gust/nmpc/ocp_qp_io.hpp, each with its solution.
@@ -57,6 +59,7 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   std::string dump_dir;
   bool verbose = false;
+  double qp_initial_mu = -1, qp_initial_slack = -1, qp_soft_fraction = -1;  // < 0: default
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -72,20 +75,27 @@ int main(int argc, char** argv) {
     else if (a == "--dump") dump_dir = next();
     else if (a == "--dump-max") dump_max = std::stoi(next());
     else if (a == "--verbose") verbose = true;
+    else if (a == "--qp-initial-mu") qp_initial_mu = std::stod(next());
+    else if (a == "--qp-initial-slack") qp_initial_slack = std::stod(next());
+    else if (a == "--qp-soft-fraction") qp_soft_fraction = std::stod(next());
     else {
       std::fprintf(stderr, "usage: gust_bench_nmpc [--scenarios S] [--cycles C] [--seed X] "
-                           "[--dump DIR] [--dump-max M] [--verbose]\n");
+                           "[--dump DIR] [--dump-max M] [--verbose] [--qp-initial-mu X]\n"
+                           "       [--qp-initial-slack X] [--qp-soft-fraction X]\n");
       return 2;
     }
   }
   if (!dump_dir.empty()) std::filesystem::create_directories(dump_dir);
 
-  const NmpcConfig config;
+  NmpcConfig config;
+  if (qp_initial_mu > 0) config.qp.initial_mu = qp_initial_mu;
+  if (qp_initial_slack > 0) config.qp.initial_slack = qp_initial_slack;
+  if (qp_soft_fraction > 0) config.qp.soft_multiplier_fraction = qp_soft_fraction;
   const ModelParams& model = config.model;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
-  std::vector<double> rti_ms, cycle_ms, frs_ms, qp_ms, conv_ms, qp_it, viol;
+  std::vector<double> rti_ms, cycle_ms, frs_ms, qp_ms, conv_ms, qp_it, viol, sqp_it, conv_qp_it;
   int dumped = 0, rti_unusable = 0, converged = 0, conv_calls = 0;
   double worst_violation = 0;
 
@@ -157,10 +167,14 @@ int main(int argc, char** argv) {
       NmpcPrediction pc;
       const NmpcSummary sc_full = full.solve_converged(p, &pc);
       conv_ms.push_back(sc_full.total_ms);
+      sqp_it.push_back(sc_full.sqp_iterations);
+      conv_qp_it.push_back(sc_full.qp_iterations);
       ++conv_calls;
       if (sc_full.termination == NmpcTermination::kConverged) ++converged;
       if (verbose)
-        std::fprintf(stderr, "sc %d cyc %d rti qp_it %d %.3f ms | conv %s sqp_it %d qp_it %d kkt %.2e %.3f ms\n",
+        std::fprintf(stderr,
+                     "sc %d cyc %d rti qp_it %d %.3f ms | conv %s sqp_it %d qp_it %d kkt %.2e "
+                     "%.3f ms\n",
                      sc, cyc, s.qp_iterations, s.rti_ms, to_string(sc_full.termination),
                      sc_full.sqp_iterations, sc_full.qp_iterations, sc_full.kkt_residual,
                      sc_full.total_ms);
@@ -175,11 +189,13 @@ int main(int argc, char** argv) {
       "{\"rti_ms_median\": %.4f, \"rti_ms_p99\": %.4f, \"cycle_ms_median\": %.4f, "
       "\"cycle_ms_p99\": %.4f, \"frs_ms_median\": %.4f, \"qp_ms_median\": %.4f, "
       "\"qp_iterations_median\": %.1f, \"sqp_converged_ms_median\": %.4f, "
+      "\"sqp_converged_iterations_median\": %.1f, \"sqp_converged_qp_iterations_median\": %.1f, "
       "\"sqp_converged_fraction\": %.3f, \"max_violation_m\": %.4f, \"rti_unusable\": %d, "
       "\"samples\": %zu, \"halfspaces_per_stage\": 16, \"horizon\": %d}\n",
       percentile(rti_ms, 0.5), percentile(rti_ms, 0.99), percentile(cycle_ms, 0.5),
       percentile(cycle_ms, 0.99), percentile(frs_ms, 0.5), percentile(qp_ms, 0.5),
-      percentile(qp_it, 0.5), percentile(conv_ms, 0.5),
+      percentile(qp_it, 0.5), percentile(conv_ms, 0.5), percentile(sqp_it, 0.5),
+      percentile(conv_qp_it, 0.5),
       conv_calls ? static_cast<double>(converged) / conv_calls : 0.0, worst_violation,
       rti_unusable, rti_ms.size(), kN);
   return 0;

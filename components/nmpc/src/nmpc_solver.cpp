@@ -1,5 +1,6 @@
 #include "gust/nmpc/nmpc_solver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -361,16 +362,24 @@ NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* pr
   frs_.compute(w_->x, w_->u, w_->a, w_->b, &w_->ell);
   tighten(p);
   s.frs_ms = ms_since(t_frs);
+  // Inexact SQP: the first QP (from the shifted warm start, far from the solution) is
+  // solved to the RTI tolerance, the next ones to 1e-4 of the KKT residual at their
+  // linearisation point, floored at sqp_tolerance / 100 (the QP stops on the mean
+  // complementarity, the NLP check takes the worst row). On gust_bench_nmpc this
+  // converges more often, with fewer QP iterations, than every QP at 1e-8.
   QpOptions qo = config_.qp;
-  const double qtol = std::max(1e-10, 0.1 * config_.sqp_tolerance);
-  qo.tol_stationarity = qo.tol_equality = qo.tol_complementarity = qtol;
+  const double qtol_min = std::max(1e-11, 0.01 * config_.sqp_tolerance);
+  const double qtol_max = std::max(qtol_min, config_.qp.tol_stationarity);
   qo.max_iterations = std::max(qo.max_iterations, 60);
-  qp_solver_.set_options(qo);
+  double kkt = kInf;
   build_qp(p);
   s.termination = NmpcTermination::kMaxIterations;
   s.message = "SQP iteration limit";
   bool qp_ok = true;
   for (int it = 0; it < config_.sqp_max_iterations; ++it) {
+    const double qtol = it == 0 ? qtol_max : std::clamp(1e-4 * kkt, qtol_min, qtol_max);
+    qo.tol_stationarity = qo.tol_equality = qo.tol_complementarity = qtol;
+    qp_solver_.set_options(qo);
     const auto t_qp = Clock::now();
     const QpSummary qs = qp_solver_.solve(w_->qp, &w_->sol);
     s.qp_ms += ms_since(t_qp);
@@ -389,6 +398,7 @@ NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* pr
     build_qp(p);
     as_dual_point(w_->sol, &w_->dual);
     s.kkt_residual = NmpcQpSolver::kkt_residual(w_->qp, w_->dual).max();
+    kkt = s.kkt_residual;
     if (s.kkt_residual <= config_.sqp_tolerance) {
       s.termination = NmpcTermination::kConverged;
       s.message = "KKT residual below sqp_tolerance";
