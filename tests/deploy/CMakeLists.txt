@@ -1,6 +1,6 @@
 # Deployment: docker/compose.yaml and docker/.env against the repository and this build
 # (docker-compose validates without an engine), the image's runtime package list, and the
-# two-network-namespace flight (root; domain 88, see tests/README.md).
+# two-network-namespace flight (root). DDS domains: 88 (flight), 90 (healthchecks), see tests/README.md.
 find_package(yaml-cpp REQUIRED)
 
 # Every app target of this build, as name=path, for "the command names a built app".
@@ -20,7 +20,7 @@ if(TARGET gust_topic)
   add_executable(gust_deploy_compose_tests compose_test.cpp)
   target_link_libraries(gust_deploy_compose_tests PRIVATE GTest::gtest_main yaml-cpp gust_warnings)
   target_compile_definitions(gust_deploy_compose_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    "GUST_APP_TARGETS=\"${GUST_DEPLOY_APP_TARGETS_ESCAPED}\"")
+    GUST_APPS_DIR="$<TARGET_FILE_DIR:gust_topic>" "GUST_APP_TARGETS=\"${GUST_DEPLOY_APP_TARGETS_ESCAPED}\"")
   add_dependencies(gust_deploy_compose_tests ${GUST_DEPLOY_APP_DEPS})
   gtest_discover_tests(gust_deploy_compose_tests PROPERTIES TIMEOUT 300)
 endif()

@@ -1,12 +1,15 @@
 // docker/compose.yaml, docker/.env and docker/runtime-packages.sh against the repository:
 // docker-compose accepts the file, every service runs a built app on existing config,
 // the services are the processes of config/launch/demo.yaml, and the image's runtime
-// package list holds no -dev package. No Docker engine needed.
+// package list holds no -dev package, the healthchecks fail without their service (DDS
+// domain 90). No Docker engine needed.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -228,6 +231,81 @@ TEST(ComposeFile, ProfilesSeparateSimulationFromVehicle) {
   EXPECT_TRUE(in("sim", "sim"));
   EXPECT_FALSE(in("sim", "vehicle")) << "a real vehicle must never start the simulator";
   EXPECT_TRUE(in("record", "vehicle"));
+}
+
+// A healthcheck that cannot fail checks nothing: with no service on the domain (90),
+// every service's check, run on the host as Docker would run it in the container, fails.
+TEST(ComposeFile, HealthchecksFailWithoutTheirService) {
+  const auto services = gust::deploy::load_compose(kCompose, {{"GUST_DOMAIN", "90"}});
+  const std::string path = std::string(GUST_APPS_DIR) + ":" + (std::getenv("PATH") ? std::getenv("PATH") : "");
+  setenv("PATH", path.c_str(), 1);
+  mkdir("deploy_health", 0755);
+  std::vector<std::pair<std::string, std::unique_ptr<ChildProcess>>> checks;
+  for (const ComposeService& s : services) {
+    ASSERT_GE(s.healthcheck.size(), 2u) << s.name;
+    setenv("FASTRTPS_DEFAULT_PROFILES_FILE",
+           gust::deploy::host_path(s, s.environment.at("FASTRTPS_DEFAULT_PROFILES_FILE")).c_str(), 1);
+    std::vector<std::string> argv;
+    if (s.healthcheck[0] == "CMD-SHELL") {
+      argv = {"/bin/sh", "-c", s.healthcheck[1]};
+    } else {
+      for (auto it = s.healthcheck.begin() + 1; it != s.healthcheck.end(); ++it) {
+        std::string a = *it;
+        if (a.rfind("/var/lib/gust/", 0) == 0) a = gust::deploy::host_path(s, a, "deploy_health");
+        argv.push_back(a);
+      }
+      // ChildProcess does not search PATH.
+      if (argv[0].find('/') == std::string::npos) argv[0] = find_on_path(argv[0]);
+    }
+    checks.emplace_back(s.name, std::make_unique<ChildProcess>(argv, "deploy_health/" + s.name + ".log"));
+  }
+  for (auto& [name, check] : checks) {
+    const int rc = check->wait(30.0);
+    EXPECT_GT(rc, 0) << "the healthcheck of " << name << " passed with nothing running:\n" << check->output();
+  }
+}
+
+// No engine here to build the image: its structure, checked as text.
+TEST(Dockerfile, BuildsWithSetupAndRunsSlimAsNonRoot) {
+  std::ifstream in(kSource + "/docker/Dockerfile");
+  ASSERT_TRUE(in);
+  std::vector<std::vector<std::string>> stages;  // instruction lines per FROM
+  std::string line, joined;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    joined += line;
+    if (!joined.empty() && joined.back() == '\\') {
+      joined.pop_back();
+      continue;
+    }
+    if (joined.rfind("FROM ", 0) == 0) stages.emplace_back();
+    if (!stages.empty()) stages.back().push_back(joined);
+    joined.clear();
+  }
+  ASSERT_EQ(stages.size(), 2u) << "a build and a runtime stage";
+  EXPECT_EQ(stages[0][0], "FROM debian:${DEBIAN_RELEASE} AS build");
+  EXPECT_EQ(stages[1][0], "FROM debian:${DEBIAN_RELEASE}-slim AS runtime");
+  auto has = [](const std::vector<std::string>& stage, const std::string& text) {
+    return std::any_of(stage.begin(), stage.end(), [&](const auto& l) { return l.find(text) != std::string::npos; });
+  };
+  EXPECT_TRUE(has(stages[0], "RUN scripts/setup"));
+  EXPECT_TRUE(has(stages[0], "cmake --install"));
+  EXPECT_TRUE(has(stages[0], "docker/runtime-packages.sh /opt/gust/bin/gust_*"));
+  EXPECT_TRUE(is_file(kSource + "/scripts/setup"));
+  EXPECT_FALSE(has(stages[1], "-dev")) << "the runtime stage installs development packages";
+  EXPECT_FALSE(has(stages[1], "scripts/setup"));
+  EXPECT_TRUE(has(stages[1], "xargs -a /opt/gust/share/runtime-packages.txt apt-get install"));
+  EXPECT_TRUE(has(stages[1], "COPY --from=build /opt/gust/bin /opt/gust/bin"));
+  EXPECT_TRUE(has(stages[1], "COPY --from=build /opt/gust/config /opt/gust/config"));
+  EXPECT_EQ(stages[1].back().rfind("CMD ", 0), 0u);
+  // The last USER before the command is the unprivileged one.
+  std::string user;
+  for (const auto& l : stages[1])
+    if (l.rfind("USER ", 0) == 0) user = l.substr(5);
+  EXPECT_EQ(user, "gust");
+  std::ifstream args(kSource + "/docker/Dockerfile");
+  std::string all((std::istreambuf_iterator<char>(args)), std::istreambuf_iterator<char>());
+  EXPECT_NE(all.find("ARG DEBIAN_RELEASE=bookworm\n"), std::string::npos);
 }
 
 TEST(RuntimePackages, AreTheRuntimeLibrariesOfTheApps) {
