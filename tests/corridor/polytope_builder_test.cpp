@@ -390,5 +390,49 @@ TEST(PolytopeBuilder, FormerLosersReachFiriFourVolumePerInput) {
   }
 }
 
+// Inertia metric: every round's polytope is measured and the largest kept, and the rounds
+// of a shorter run are a prefix of a longer one, so volume never drops with max_iterations.
+TEST(PolytopeBuilder, InertiaRoundsNeverLoseVolume) {
+  ForestOptions fo;
+  fo.seed = 5;
+  fo.size = {20, 20};
+  fo.target_points = 40000;
+  const Forest forest = make_forest(fo);
+  const PointGrid grid(forest.points, 0.5);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int checked = 0, grew = 0;
+  std::vector<Eigen::Vector3d> local;
+  for (int k = 0; k < 100 && checked < 8; ++k) {
+    const Eigen::Vector3d s(3 + 14 * u(rng), 3 + 14 * u(rng), 1 + u(rng));
+    const double yaw = 6.283 * u(rng);
+    const Eigen::Vector3d e = s + Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.1);
+    double previous = 0.0;
+    bool ok = true;
+    for (int rounds = 1; rounds <= 8 && ok; ++rounds) {
+      PolytopeOptions o;
+      o.max_iterations = rounds;
+      o.convergence_tolerance = 0.0;
+      PolytopeBuilder builder(o);
+      Polytope P;
+      PolytopeSummary sum;
+      ok = builder.build(grid, s, e, &P, &sum);
+      if (!ok) break;
+      EXPECT_GE(P.volume_m3, previous) << "rounds " << rounds;
+      EXPECT_LE(sum.best_round, rounds);
+      grew += P.volume_m3 > previous * 1.001 && rounds > 1 ? 1 : 0;
+      previous = P.volume_m3;
+      if (rounds == 8) {
+        local.clear();
+        grid.crop(s.cwiseMin(e) - Eigen::Vector3d(3, 3, 2), s.cwiseMax(e) + Eigen::Vector3d(3, 3, 2), &local);
+        expect_valid(P, sum, local, 0.3);
+      }
+    }
+    checked += ok ? 1 : 0;
+  }
+  EXPECT_GE(checked, 8);
+  EXPECT_GT(grew, 8);  // later rounds do add volume
+}
+
 }  // namespace
 }  // namespace gust::corridor
