@@ -86,6 +86,11 @@ NmpcConfig::NmpcConfig() {
   near_goal.terminal_velocity = 20.0;
   qp.max_iterations = 40;
   qp.tol_stationarity = qp.tol_equality = qp.tol_complementarity = 1e-6;  // RTI QP
+  // Interior-point start scaled to this QP (steps in m, L1 weights ~2000, the corridor
+  // multipliers mostly zero): margins >= 0.1 and soft multipliers at 10% of their weight
+  // take 5 instead of 8 iterations (median) on gust_bench_nmpc.
+  qp.initial_slack = 0.1;
+  qp.soft_multiplier_fraction = 0.1;
 }
 
 std::optional<ConfigIssue> NmpcConfig::validate() const {
