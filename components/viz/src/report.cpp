@@ -316,7 +316,7 @@ std::string render_report(const std::vector<ReportRow>& rows, const std::vector<
   std::ostringstream s;
   s << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << esc(options.title)
     << "</title><style>body{font-family:sans-serif;margin:24px;color:#222}table{border-collapse:collapse}"
-       "td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}th{background:#f4f4f4}td:nth-child(-n+2)"
+       "td,th{border:1px solid #ccc;padding:4px 8px;text-align:right;white-space:nowrap}th{background:#f4f4f4}td:nth-child(-n+2)"
        "{text-align:left}svg{font-size:11px;margin:6px}.panels{display:flex;flex-wrap:wrap}"
        "h2{margin-top:28px}</style></head><body>";
   s << "<h1>" << esc(options.title) << "</h1>";
