@@ -56,12 +56,21 @@ class NetnsPair {
     return "";
   }
 
-  // Removes namespaces and root-namespace veth ends left by processes that are gone.
+  // Removes namespaces and root-namespace veth ends left by test processes that are gone
+  // (killed before their cleanup), after killing what still runs inside: orphaned
+  // components would otherwise run on forever.
   static void remove_leftovers() {
     const std::string ip = ip_binary();
     std::string out;
     run_command({ip, "netns", "list"}, &out);
-    for (const std::string& name : leftover_names(out)) run_command({ip, "netns", "delete", name});
+    for (const std::string& name : leftover_names(out)) {
+      std::string pids;
+      run_command({ip, "netns", "pids", name}, &pids);
+      std::stringstream ps(pids);
+      for (long pid = 0; ps >> pid;)
+        if (pid > 1) kill(static_cast<pid_t>(pid), SIGKILL);
+      run_command({ip, "netns", "delete", name});
+    }
     run_command({ip, "-o", "link", "show"}, &out);
     // "7: gdpl123a@gdpl123b: <...>" -> gdpl123a
     std::stringstream ss(out);
