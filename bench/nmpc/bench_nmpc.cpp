@@ -12,7 +12,8 @@
 //
 // --dump DIR writes the first M (default 50) RTI QPs to DIR/qp_<scenario>_<cycle>.txt
 // in the format of gust/nmpc/ocp_qp_io.hpp, each with its solution.
-// Last stdout line: one JSON object (times in ms).
+// Last stdout line: one JSON object (times in ms). rti_call_cpu_ms / sqp_converged_cpu_ms:
+// thread CPU time of the whole solve_rti / solve_converged call (robust to preemption).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -22,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -44,6 +46,14 @@ struct Path {
            Eigen::Vector3d(0, 0, 0.15 * omega * std::cos(0.5 * omega * t));
   }
 };
+
+// Thread CPU time, ms: unlike the solver's wall-clock timings it excludes the time the
+// thread is preempted (the bench machine is often shared).
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -96,6 +106,7 @@ int main(int argc, char** argv) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::vector<double> rti_ms, cycle_ms, frs_ms, qp_ms, conv_ms, qp_it, viol, sqp_it, conv_qp_it;
+  std::vector<double> call_cpu_ms, conv_cpu_ms;
   int dumped = 0, rti_unusable = 0, converged = 0, conv_calls = 0;
   double worst_violation = 0;
 
@@ -149,7 +160,9 @@ int main(int argc, char** argv) {
         p.corridor[k] = polytope_at(cyc + k);
       }
       NmpcPrediction pred;
+      const double c0 = thread_cpu_ms();
       const NmpcSummary s = rti.solve_rti(p, &pred);
+      call_cpu_ms.push_back(thread_cpu_ms() - c0);
       rti_ms.push_back(s.rti_ms);
       cycle_ms.push_back(s.frs_ms + s.rti_ms);
       frs_ms.push_back(s.frs_ms);
@@ -165,7 +178,9 @@ int main(int argc, char** argv) {
         ++dumped;
       }
       NmpcPrediction pc;
+      const double c1 = thread_cpu_ms();
       const NmpcSummary sc_full = full.solve_converged(p, &pc);
+      conv_cpu_ms.push_back(thread_cpu_ms() - c1);
       conv_ms.push_back(sc_full.total_ms);
       sqp_it.push_back(sc_full.sqp_iterations);
       conv_qp_it.push_back(sc_full.qp_iterations);
@@ -190,13 +205,15 @@ int main(int argc, char** argv) {
       "\"cycle_ms_p99\": %.4f, \"frs_ms_median\": %.4f, \"qp_ms_median\": %.4f, "
       "\"qp_iterations_median\": %.1f, \"sqp_converged_ms_median\": %.4f, "
       "\"sqp_converged_iterations_median\": %.1f, \"sqp_converged_qp_iterations_median\": %.1f, "
-      "\"sqp_converged_fraction\": %.3f, \"max_violation_m\": %.4f, \"rti_unusable\": %d, "
+      "\"sqp_converged_fraction\": %.3f, \"rti_call_cpu_ms_median\": %.4f, "
+      "\"sqp_converged_cpu_ms_median\": %.4f, \"max_violation_m\": %.4f, \"rti_unusable\": %d, "
       "\"samples\": %zu, \"halfspaces_per_stage\": 16, \"horizon\": %d}\n",
       percentile(rti_ms, 0.5), percentile(rti_ms, 0.99), percentile(cycle_ms, 0.5),
       percentile(cycle_ms, 0.99), percentile(frs_ms, 0.5), percentile(qp_ms, 0.5),
       percentile(qp_it, 0.5), percentile(conv_ms, 0.5), percentile(sqp_it, 0.5),
       percentile(conv_qp_it, 0.5),
-      conv_calls ? static_cast<double>(converged) / conv_calls : 0.0, worst_violation,
+      conv_calls ? static_cast<double>(converged) / conv_calls : 0.0,
+      percentile(call_cpu_ms, 0.5), percentile(conv_cpu_ms, 0.5), worst_violation,
       rti_unusable, rti_ms.size(), kN);
   return 0;
 }
