@@ -1,13 +1,16 @@
 // gust_bench: the closed loop, benchmarked. Runs a grid of scenario x method x force x
 // seed trials, each the whole stack in one process on simulated time (lockstep,
 // deterministic), spread over --jobs threads; prints a table and, as the last stdout
-// line, a JSON array with one row per (method, force).
+// line, a JSON array with one row per (method, force). A scenario with goals is the
+// planning mission (Table II); one with only a `reference:` the tracking mission (Table
+// I: max_path_error_m is the worst distance to the reference while it moves).
 //   gust_bench --scenario config/scenarios/wind_corridor.yaml
 //       --methods proposed,unaware,unaware+observer --forces '0,2,0;2,1,0' --seeds 20 --jobs 2
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <sstream>
@@ -84,6 +87,9 @@ int main(int argc, char** argv) {
   cli.add_option("--jobs", jobs, "parallel trials")->check(CLI::Range(1, 64))->capture_default_str();
   cli.add_option("--config-dir", config_dir, "folder with the component YAML files")->capture_default_str();
   cli.add_option("--log-level", log_level, "component log level")->capture_default_str();
+  std::string trace_file;
+  cli.add_option("--trace", trace_file,
+                 "write every trial's trace (10 Hz: true p, v, a_cmd, true and estimated force, clearance) as CSV");
   CLI11_PARSE(cli, argc, argv);
 
   gust::AppOptions opt;
@@ -149,14 +155,31 @@ int main(int argc, char** argv) {
     for (int t = 0; t < std::min<int>(jobs, static_cast<int>(queue.size())); ++t) threads.emplace_back(worker);
     for (auto& t : threads) t.join();
     if (!error.empty()) throw gust::ConfigError(error);
+    if (!trace_file.empty()) {
+      std::ofstream out(trace_file);
+      if (!out) throw gust::ConfigError("--trace: cannot write " + trace_file);
+      out << "method,fx,fy,fz,seed,t,x,y,z,vx,vy,vz,ax_cmd,ay_cmd,az_cmd,fx_true,fy_true,fz_true,fx_est,fy_est,"
+             "fz_est,clearance\n";
+      for (const auto& c : cells)
+        for (size_t k = 0; k < c.trials.size(); ++k)
+          for (const auto& q : c.trials[k].trace) {
+            const Eigen::Vector3d f = c.force.value_or(Eigen::Vector3d::Constant(std::nan("")));
+            out << to_string(c.method) << ',' << f.x() << ',' << f.y() << ',' << f.z() << ',' << first_seed + k << ','
+                << q.t_s;
+            for (const Eigen::Vector3d* v : {&q.position, &q.velocity, &q.a_cmd, &q.force_true, &q.force_est})
+              out << ',' << v->x() << ',' << v->y() << ',' << v->z();
+            out << ',' << q.clearance_m << '\n';
+          }
+      std::fprintf(stderr, "trace: %s\n", trace_file.c_str());
+    }
 
-    std::printf("%-18s %-14s %6s %8s %10s %10s %10s %8s %9s\n", "method", "force", "trials", "success", "time s",
-                "cost", "clear m", "replans", "nmpc ms");
+    std::printf("%-18s %-14s %6s %8s %10s %10s %10s %10s %8s %9s\n", "method", "force", "trials", "success", "time s",
+                "cost", "clear m", "path err m", "replans", "nmpc ms");
     std::string json = "[";
     for (const auto& c : cells) {
       int ok = 0;
       double time_sum = 0, cost_sum = 0, replans = 0;
-      double clear = std::numeric_limits<double>::infinity();
+      double clear = std::numeric_limits<double>::infinity(), path_error = 0;
       std::vector<double> ms;
       for (const auto& t : c.trials) {
         if (t.success) {
@@ -165,6 +188,7 @@ int main(int argc, char** argv) {
           cost_sum += t.control_cost;
         }
         clear = std::min(clear, t.min_clearance_m);
+        path_error = std::max(path_error, t.max_path_error_m);
         replans += t.replans;
         ms.insert(ms.end(), t.nmpc_ms.begin(), t.nmpc_ms.end());
       }
@@ -174,14 +198,14 @@ int main(int argc, char** argv) {
       const double tt = ok ? time_sum / ok : std::nan(""), cost = ok ? cost_sum / ok : std::nan("");
       const std::string force = c.force ? num(c.force->x(), 2) + "," + num(c.force->y(), 2) + "," + num(c.force->z(), 2)
                                         : "scenario";
-      std::printf("%-18s %-14s %6zu %8.2f %10s %10s %10s %8.2f %9s\n", to_string(c.method), force.c_str(),
-                  c.trials.size(), rate, num(tt, 2).c_str(), num(cost, 2).c_str(), num(clear, 3).c_str(), replans / n,
-                  num(median(ms), 3).c_str());
+      std::printf("%-18s %-14s %6zu %8.2f %10s %10s %10s %10s %8.2f %9s\n", to_string(c.method), force.c_str(),
+                  c.trials.size(), rate, num(tt, 2).c_str(), num(cost, 2).c_str(), num(clear, 3).c_str(),
+                  num(path_error, 3).c_str(), replans / n, num(median(ms), 3).c_str());
       if (json.size() > 1) json += ",";
       json += "{\"scenario\":\"" + scenario + "\",\"method\":\"" + to_string(c.method) + "\",\"force\":" +
               (c.force ? "[" + force + "]" : "null") + ",\"trials\":" + std::to_string(c.trials.size()) +
               ",\"success_rate\":" + num(rate, 3) + ",\"traj_time_s\":" + num(tt, 3) + ",\"control_cost\":" +
-              num(cost, 3) + ",\"min_clearance_m\":" + num(clear, 3) + ",\"replans_mean\":" + num(replans / n, 2) +
+              num(cost, 3) + ",\"min_clearance_m\":" + num(clear, 3) + ",\"max_path_error_m\":" + num(path_error, 3) + ",\"replans_mean\":" + num(replans / n, 2) +
               ",\"nmpc_ms_median\":" + num(median(ms), 3) + "}";
     }
     std::cout << json << "]" << std::endl;

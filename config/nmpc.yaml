@@ -47,6 +47,7 @@ component:                # the gust_nmpc process (nmpc_component_config.hpp)
   setpoint_rate_hz: 100   # trajectory_setpoint, sampled from the latest prediction
   odometry_timeout_s: 0.2 # no solve without odometry received within this
   force_dead_band: 0.5    # m/s^2 per axis: smaller nominal-force components are 0
+  force_dead_band_hysteresis: 0.25 # m/s^2: an axis past the band returns to 0 below 0.25
   force_bound: 5.0        # m/s^2 per axis clamp of the nominal force
   force_timeout_s: 1.0    # an external_force older than this is dropped (force 0)
   replan_reference_distance: 1.0  # m, prediction stage vs its reference sample

@@ -5,7 +5,9 @@
 # x in [5, 12] across the whole width and pushes along +y; through it the way is a
 # corridor between two walls at y = +-1.1 m (x in [5.5, 11.5]), so being pushed sideways
 # is dangerous: the body ellipsoid (r 0.22 m) has under 0.9 m to each wall. Pillars
-# before and a gate after the corridor make the approach and the exit non-trivial.
+# before and a gate after the corridor make the approach and the exit non-trivial, and
+# two seeded trees between the corridor's exit and the gate (x in [12.9, 13.6]) change
+# the exit with every seed (the scenario seed or a bench's seed override).
 #
 # The zone force is the parameter benches override (Table II of the paper uses
 # (0, 0.5, 0), (0, 1, 0), (2, 1, 0), (0, 2, 0) m/s^2): find it with
@@ -25,6 +27,15 @@ obstacles:
   - {type: wall, from: [5.5, -1.1], to: [11.5, -1.1], thickness: 0.2, height: 3.5}
   - {type: box, min: [14.5, 1.0, 0], max: [15.5, 4.0, 3.5]}
   - {type: box, min: [14.5, -4.0, 0], max: [15.5, -0.9, 3.5]}
+forest:
+  count: 2
+  radius_min_m: 0.15
+  radius_max_m: 0.3
+  height_m: 3.5
+  region_min: [12.9, -3.0]
+  region_max: [13.6, 3.0]
+  min_gap_m: 1.0
+  keep_out_m: 1.5
 forces:
   zones:
     - name: wind

@@ -2,6 +2,8 @@
 // one LockstepBus, through the wind zone of wind_corridor to the goal.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "gust/closed_loop/trial.hpp"
 #include "gust/core/config.hpp"
 
@@ -41,6 +43,30 @@ TEST(ClosedLoop, ForceAwarenessKeepsMoreClearanceThanTheUnawareBaseline) {
       << "aware " << aware.summary_json << "\nunaware " << unaware.summary_json;
 }
 
+// Table I's mission: the known elliptical reference handed to corridor + NMPC, through
+// the 1.5 m/s^2 zone between the walls flanking the path.
+TEST(ClosedLoop, TrackingMissionFliesTheEllipseBetweenTheWalls) {
+  TrialSpec s;
+  s.scenario_file = GUST_SOURCE_DIR "/config/scenarios/tracking_ellipse.yaml";
+  s.config_dir = GUST_SOURCE_DIR "/config";
+  s.zone_force = Eigen::Vector3d(0, 1.5, 0);
+  const TrialResult r = run_trial(s);
+  EXPECT_TRUE(r.success) << r.summary_json;
+  EXPECT_FALSE(r.collision) << r.summary_json;
+  EXPECT_EQ(r.replans, 0) << "no front-end in the tracking mission";
+  // One lap of 15.8 s of motion; arrival within the goal tolerance of the end point.
+  EXPECT_GT(r.traj_time_s, 13.0) << r.summary_json;
+  EXPECT_LT(r.traj_time_s, 17.5) << r.summary_json;
+  EXPECT_GT(r.max_path_error_m, 0.0);
+  EXPECT_LT(r.max_path_error_m, 0.8) << "the walls stand 1.0 m off the path";
+  // 10 Hz trace over the 18 s run, with the wind seen and estimated inside the zone.
+  ASSERT_GE(r.trace.size(), 170u);
+  bool estimated = false;
+  for (const TraceSample& q : r.trace)
+    if (q.force_true.y() > 1.4 && std::abs(q.force_est.y() - q.force_true.y()) < 0.2) estimated = true;
+  EXPECT_TRUE(estimated);
+}
+
 TEST(ClosedLoop, BadSpecsFailClearly) {
   TrialSpec s = wind_corridor(Method::kProposed, {0, 1, 0}, 1);
   s.zone_name = "no_such_zone";
@@ -49,6 +75,15 @@ TEST(ClosedLoop, BadSpecsFailClearly) {
     ADD_FAILURE();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("no force zone named 'no_such_zone'"), std::string::npos) << e.what();
+  }
+  s = wind_corridor(Method::kProposed, {0, 1, 0}, 1);
+  s.scenario_file = GUST_SOURCE_DIR "/config/scenarios/hover.yaml";  // no goal, no reference
+  s.zone_force.reset();
+  try {
+    run_trial(s);
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs at least one goal or a reference"), std::string::npos) << e.what();
   }
   EXPECT_EQ(parse_method("unaware+observer"), Method::kUnawareObserver);
   EXPECT_EQ(parse_method("fast"), std::nullopt);

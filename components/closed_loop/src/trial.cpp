@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <algorithm>
 #include <limits>
 #include <thread>
 
@@ -14,6 +15,7 @@
 #include "gust/mapping/mapping_component.hpp"
 #include "gust/msgs/messages.hpp"
 #include "gust/nmpc/nmpc_component.hpp"
+#include "gust/sim/scenario.hpp"
 #include "gust/sim/sim_component.hpp"
 
 namespace gust::closed_loop {
@@ -44,9 +46,7 @@ Config load_component_config(const std::string& dir, const std::string& name) {
   return c;
 }
 
-}  // namespace
-
-namespace {
+constexpr double kTrackingReferenceAt = 0.2;  // s, sim time the tracking mission's reference is published
 
 TrialResult run_trial_here(const TrialSpec& spec) {
   const auto wall0 = std::chrono::steady_clock::now();
@@ -57,7 +57,11 @@ TrialResult run_trial_here(const TrialSpec& spec) {
       throw ConfigError(spec.scenario_file + ": no force zone named '" + spec.zone_name + "' to set the force of");
     zone->force = *spec.zone_force;
   }
-  if (scenario.goals.empty()) throw ConfigError(spec.scenario_file + ": the closed loop needs at least one goal");
+  // Goals: the planning mission (Table II). No goals but a `reference:`: the tracking
+  // mission (Table I), the reference handed to corridor + NMPC as a known global path.
+  const bool tracking = scenario.goals.empty() && scenario.reference.has_value();
+  if (scenario.goals.empty() && !tracking)
+    throw ConfigError(spec.scenario_file + ": the closed loop needs at least one goal or a reference");
   const bool aware = spec.method == Method::kProposed;
   scenario.autopilot.observer = spec.method == Method::kUnawareObserver;
 
@@ -88,7 +92,8 @@ TrialResult run_trial_here(const TrialSpec& spec) {
   sim::SimComponent sim(bus, scenario, sim::SimComponentConfig{}, [&](const sim::Summary&) { bus.stop(); });
   force_estimator::ForceEstimatorComponent estimator(bus, fe);
   mapping::MappingComponent mapping(bus, mapping_cfg);
-  frontend::FrontendComponent frontend(bus, frontend_cfg);
+  std::optional<frontend::FrontendComponent> frontend;
+  if (!tracking) frontend.emplace(bus, frontend_cfg);
   corridor::CorridorComponent corridor(bus, corridor_cfg);
   nmpc::NmpcComponent nmpc(bus, nmpc_cfg);
 
@@ -107,7 +112,38 @@ TrialResult run_trial_here(const TrialSpec& spec) {
     g.tolerance(0.0);
     goal_pub.publish(g);
   };
-  bus.schedule_at(from_sec(spec.first_goal_s), [&] { publish_goal(0); });
+  auto path_pub = bus.advertise<msg::ReferencePath>("reference_path");
+  // Tracking mission: the whole reference, from now until 2 s after it stops moving.
+  const auto publish_reference = [&] {
+    const sim::EllipseReference& e = *scenario.reference;
+    msg::ReferencePath path;
+    path.header(msgs::make_header(bus.now(), 0, "world"));
+    path.path_id(1);
+    path.goal_id(0);
+    path.reaches_goal(true);
+    const double dt = frontend_cfg.frontend.reference_dt;
+    path.dt(dt);
+    path.nominal_force(msgs::to_msg(Eigen::Vector3d::Zero()));
+    const TimeNs end = from_sec(e.start_s + e.duration_s() + 2.0);
+    for (TimeNs t = bus.now(); t <= end; t += from_sec(dt)) {
+      const sim::Setpoint sp = sim::ellipse_setpoint(e, t);
+      msg::PathSample q;
+      q.t_ns(t);
+      q.position(msgs::to_msg(sp.position));
+      q.velocity(msgs::to_msg(sp.velocity));
+      q.acceleration(msgs::to_msg(sp.acceleration));
+      q.yaw(sp.yaw);
+      path.samples().push_back(q);
+    }
+    path_pub.publish(path);
+  };
+  // The reference holds still at the start until its start_s: given from the first map
+  // on, the vehicle holds on it (corridor and nominal force included) instead of
+  // drifting in the wind until the first goal time.
+  if (tracking)
+    bus.schedule_at(from_sec(kTrackingReferenceAt), publish_reference);
+  else
+    bus.schedule_at(from_sec(spec.first_goal_s), [&] { publish_goal(0); });
   bus.subscribe<msg::SimEvent>("sim_events", [&](const msg::SimEvent& e) {
     if (e.kind() == msg::SIM_GOAL_REACHED && e.goal_index() + 1 < scenario.goals.size())
       publish_goal(e.goal_index() + 1);
@@ -116,17 +152,65 @@ TrialResult run_trial_here(const TrialSpec& spec) {
     if (s.state() == msg::PLANNER_REPLAN && s.previous() != msg::PLANNER_REPLAN) ++r.replans;
   });
   bus.subscribe<msg::NmpcStatus>("nmpc_status", [&](const msg::NmpcStatus& s) { r.nmpc_ms.push_back(s.cycle_ms()); });
+  Eigen::Vector3d force_est = Eigen::Vector3d::Zero();
+  bus.subscribe<msg::ExternalForce>("external_force", [&](const msg::ExternalForce& f) {
+    if (f.valid()) force_est = msgs::to_eigen(f.force());
+  });
+  TimeNs next_trace = 0;
+  const TimeNs trace_period = from_sec(spec.trace_period_s);
+  // Tracking mission: distance to the reference at the same time, and the arrival at its
+  // end point (within the sim's goal tolerance, in the second half of the run).
+  double arrival_s = std::numeric_limits<double>::quiet_NaN();
+  bus.subscribe<msg::GroundTruth>("ground_truth", [&](const msg::GroundTruth& g) {
+    const TimeNs t = g.header().stamp_ns();
+    if (tracking) {
+      const sim::EllipseReference& e = *scenario.reference;
+      const Eigen::Vector3d p = msgs::to_eigen(g.position());
+      const double ts = to_sec(t);
+      if (ts >= e.start_s && ts <= e.start_s + e.duration_s())
+        r.max_path_error_m = std::max(r.max_path_error_m, (sim::ellipse_setpoint(e, t).position - p).norm());
+      const Eigen::Vector3d end = sim::ellipse_setpoint(e, from_sec(e.start_s + e.duration_s())).position;
+      if (std::isnan(arrival_s) && ts >= e.start_s + 0.5 * e.duration_s() &&
+          (p - end).norm() <= scenario.goal_tolerance_m)
+        arrival_s = ts - e.start_s;
+    }
+    if (trace_period <= 0 || t < next_trace) return;
+    next_trace = t + trace_period;
+    TraceSample ts;
+    ts.t_s = to_sec(t);
+    ts.position = msgs::to_eigen(g.position());
+    ts.velocity = msgs::to_eigen(g.velocity());
+    ts.a_cmd = msgs::to_eigen(g.commanded_acceleration());
+    ts.force_true = msgs::to_eigen(g.external_force());
+    ts.force_est = force_est;
+    ts.clearance_m = g.clearance();
+    r.trace.push_back(ts);
+  });
+  if (spec.on_bus) spec.on_bus(bus);
 
   // A margin past the time limit: the sim ends the run itself at its limit.
   const TimeNs end = from_sec(scenario.time_limit_s + 1.0);
-  while (!sim.finished() && bus.now() < end) bus.run_until(std::min(end, bus.now() + kNsPerSec));
+  // Paced runs step 50 ms at a time so a watcher sees smooth progress.
+  const TimeNs chunk = spec.realtime_factor > 0 ? from_sec(0.05) : kNsPerSec;
+  const auto pace0 = std::chrono::steady_clock::now();
+  while (!sim.finished() && bus.now() < end) {
+    bus.run_until(std::min(end, bus.now() + chunk));
+    if (spec.realtime_factor > 0)
+      std::this_thread::sleep_until(pace0 + std::chrono::duration<double>(to_sec(bus.now()) / spec.realtime_factor));
+  }
 
   const sim::Summary s = sim.simulator().summary();
-  r.success = s.success;
   r.collision = s.collision;
   r.end_reason = s.end_reason;
-  r.traj_time_s = std::isfinite(s.time_to_goal_s) ? s.time_to_goal_s - spec.first_goal_s
-                                                  : std::numeric_limits<double>::quiet_NaN();
+  if (tracking) {
+    // No collision over the run, and the end of the reference reached.
+    r.success = s.success && std::isfinite(arrival_s);
+    r.traj_time_s = arrival_s;
+  } else {
+    r.success = s.success;
+    r.traj_time_s = std::isfinite(s.time_to_goal_s) ? s.time_to_goal_s - spec.first_goal_s
+                                                    : std::numeric_limits<double>::quiet_NaN();
+  }
   r.control_cost = s.control_cost;
   r.min_clearance_m = s.min_clearance_m;
   r.sim_time_s = s.sim_time_s;

@@ -85,7 +85,10 @@ struct NmpcComponent::CorridorData {
 };
 
 NmpcComponent::NmpcComponent(Bus& bus, const NmpcComponentConfig& config)
-    : bus_(bus), config_(checked(config)), solver_(config_.nmpc) {
+    : bus_(bus),
+      config_(checked(config)),
+      solver_(config_.nmpc),
+      dead_band_(config_.force_dead_band, config_.force_dead_band_hysteresis) {
   setpoint_pub_ = bus_.advertise<msg::TrajectorySetpoint>("trajectory_setpoint");
   prediction_pub_ = bus_.advertise<msg::NmpcPrediction>("nmpc_prediction");
   status_pub_ = bus_.advertise<msg::NmpcStatus>("nmpc_status");
@@ -146,11 +149,8 @@ void NmpcComponent::on_force(const msg::ExternalForce& m) {
     ++counters_.unusable_forces;
     return;
   }
-  Eigen::Vector3d f = msgs::to_eigen(m.force());
-  for (int i = 0; i < 3; ++i) {
-    if (std::abs(f[i]) <= config_.force_dead_band) f[i] = 0.0;
-    f[i] = std::clamp(f[i], -config_.force_bound, config_.force_bound);
-  }
+  Eigen::Vector3d f = dead_band_.apply(msgs::to_eigen(m.force()));
+  for (int i = 0; i < 3; ++i) f[i] = std::clamp(f[i], -config_.force_bound, config_.force_bound);
   force_ = f;
   have_force_ = true;
   force_received_ = bus_.now();
@@ -228,6 +228,14 @@ Eigen::Vector3d NmpcComponent::nominal_force(TimeNs now) const {
 
 // ---- control cycle ------------------------------------------------------------------
 
+namespace {
+bool contains(const StagePolytope& poly, const Eigen::Vector3d& p) {
+  for (int j = 0; j < poly.count; ++j)
+    if (poly.halfspaces[j].normal.dot(p) > poly.halfspaces[j].offset) return false;
+  return true;
+}
+}  // namespace
+
 void NmpcComponent::build_reference(TimeNs t0) {
   const TimeNs ts = from_sec(config_.nmpc.model.ts);
   const CorridorData* corridor = nullptr;
@@ -255,7 +263,22 @@ void NmpcComponent::build_reference(TimeNs t0) {
     }
     problem_.reference[k] = path_->at(tk);
     if (corridor) {
-      const uint32_t idx = corridor->sample_polytope[path_->nearest(tk)];
+      uint32_t idx = corridor->sample_polytope[path_->nearest(tk)];
+      // A vehicle lagging its reference: when the stage's predicted position (the last
+      // solution) is outside the polytope of its reference sample but inside an earlier
+      // one, the stage takes the latest such polytope (never one before the previous
+      // stage's). Constraining it into a polytope ahead would yank it across the
+      // corridor's faces instead of along the path.
+      Eigen::Vector3d p_hat;
+      if (prediction_position(tk, &p_hat) && !contains(corridor->polytopes[idx], p_hat)) {
+        const uint32_t lowest = k > 0 ? stage_polytope_[k - 1] : 0;
+        for (uint32_t j = idx; j-- > lowest;)
+          if (contains(corridor->polytopes[j], p_hat)) {
+            idx = j;
+            break;
+          }
+      }
+      if (k > 0) idx = std::max(idx, stage_polytope_[k - 1]);
       stage_polytope_[k] = idx;
       problem_.corridor[k] = corridor->polytopes[idx];
     }

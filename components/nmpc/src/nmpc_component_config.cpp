@@ -30,6 +30,9 @@ std::string NmpcComponentConfig::validate() const {
     return c + "odometry_timeout_s = " + num(odometry_timeout_s) + ": must be in [0.01, 5] s";
   if (!in(force_dead_band, 0.0, 5.0))
     return c + "force_dead_band = " + num(force_dead_band) + ": must be in [0, 5] m/s^2";
+  if (!in(force_dead_band_hysteresis, 0.0, force_dead_band))
+    return c + "force_dead_band_hysteresis = " + num(force_dead_band_hysteresis) +
+           ": must be in [0, force_dead_band = " + num(force_dead_band) + "] m/s^2";
   if (!in_open_lo(force_bound, 0.0, 15.0))
     return c + "force_bound = " + num(force_bound) + ": must be in (0, 15] m/s^2";
   if (!in(force_timeout_s, 0.05, 10.0))
@@ -55,6 +58,8 @@ NmpcComponentConfig NmpcComponentConfig::load(const ConfigNode& root) {
   c.setpoint_rate_hz = n.get<double>("setpoint_rate_hz", c.setpoint_rate_hz, in_range(1.0, 1000.0));
   c.odometry_timeout_s = n.get<double>("odometry_timeout_s", c.odometry_timeout_s, in_range(0.01, 5.0));
   c.force_dead_band = n.get<double>("force_dead_band", c.force_dead_band, in_range(0.0, 5.0));
+  c.force_dead_band_hysteresis =
+      n.get<double>("force_dead_band_hysteresis", c.force_dead_band_hysteresis, in_range(0.0, 5.0));
   c.force_bound = n.get<double>("force_bound", c.force_bound, [](const double& v) -> std::string {
     return v > 0.0 && v <= 15.0 ? "" : "a value in (0, 15]";
   });

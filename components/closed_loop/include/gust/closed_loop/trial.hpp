@@ -10,6 +10,12 @@
 // at `first_goal_s`, each next one when the sim reports the previous reached). The trial
 // ends when the sim ends (all goals, collision, landing, time limit).
 //
+// A scenario without goals but with a `reference:` (tracking_ellipse, the paper's Table
+// I) is a tracking mission: no front-end; at 0.2 s the whole reference is
+// published on `reference_path` as a known global path (as the paper gives every MPC),
+// and corridor + NMPC fly it. Success: no collision until the time limit and the
+// reference's end point reached; traj_time_s = reference start -> that arrival.
+//
 // Methods are config presets of the same code (the paper's Table II):
 //   proposed           everything on.
 //   unaware            the estimator still runs (odometry), but front-end and NMPC ignore
@@ -19,9 +25,14 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
+
+namespace gust {
+class Bus;
+}
 
 namespace gust::closed_loop {
 
@@ -38,6 +49,24 @@ struct TrialSpec {
   uint64_t seed = 1;                           // scenario seed override (forest, noise)
   std::string config_dir = "config";           // component YAML files (<name>.yaml)
   double first_goal_s = 1.0;                   // s, estimator and map settle first
+  double trace_period_s = 0.1;                 // s, TrialResult::trace sampling (0: no trace)
+  // Called once every component is on the bus, before the first step: attach observers
+  // (e.g. a viewer) that live as long as the caller keeps them. Runs on the trial thread.
+  std::function<void(Bus&)> on_bus;
+  // > 0: sim time advances at most this many times wall time (for watching a trial live);
+  // 0: as fast as the CPU allows.
+  double realtime_factor = 0.0;
+};
+
+// One trace sample (ground truth and the estimate at the same sim time).
+struct TraceSample {
+  double t_s = 0.0;                      // sim time
+  Eigen::Vector3d position{0, 0, 0};     // m, world, true
+  Eigen::Vector3d velocity{0, 0, 0};     // m/s, world, true
+  Eigen::Vector3d a_cmd{0, 0, 0};        // m/s^2, world, the autopilot's commanded acceleration
+  Eigen::Vector3d force_true{0, 0, 0};   // m/s^2, world, mass-normalised
+  Eigen::Vector3d force_est{0, 0, 0};    // m/s^2, world, the latest external_force (0 before)
+  double clearance_m = 0.0;              // body ellipsoid to the nearest obstacle
 };
 
 struct TrialResult {
@@ -45,6 +74,7 @@ struct TrialResult {
   bool collision = false;
   std::string end_reason;          // sim summary's
   double traj_time_s = 0.0;        // s, first goal published -> last goal reached (NaN if not)
+  double max_path_error_m = 0.0;   // tracking mission: max |p - reference(t)| while it moves
   double control_cost = 0.0;       // integral |a_cmd|^2 dt, m^2/s^3 (sim)
   double min_clearance_m = 0.0;    // body ellipsoid to obstacles, whole run (sim)
   int replans = 0;                 // planner_status transitions into REPLAN
@@ -52,6 +82,7 @@ struct TrialResult {
   double sim_time_s = 0.0;
   double wall_s = 0.0;
   std::string summary_json;        // the sim's summary
+  std::vector<TraceSample> trace;  // every trace_period_s of sim time
 };
 
 // Throws ConfigError / std::invalid_argument on a bad scenario, config or zone name.

@@ -9,7 +9,8 @@
 //     prediction (nmpc_component_config.hpp says why). Its stamp (clamped to [now - odometry_timeout_s, now]) is
 //     the time of stage 0. Non-finite fields or a quaternion far from unit norm: dropped.
 //   external_force (msg::ExternalForce, command): valid estimates with status OK /
-//     DEGRADED give the nominal force b_ext: per-axis dead band (`force_dead_band`), clamp
+//     DEGRADED give the nominal force b_ext: per-axis dead band with hysteresis
+//     (`force_dead_band`, `force_dead_band_hysteresis`: gust/core/dead_band.hpp), clamp
 //     to +-`force_bound`; older than `force_timeout_s` -> 0.
 //   reference_path (msg::ReferencePath, latched): stage k takes the path at
 //     t_k = t0 + k ts (linear between samples; yaw unwrapped; after the end: the end
@@ -17,7 +18,9 @@
 //     reaches the goal. Samples must be finite with strictly increasing t_ns.
 //   corridor (msg::Corridor, latched): used only while corridor.path_id is the current
 //     path's and sample_polytope has one entry per path sample; stage k takes the polytope
-//     of the path sample nearest in time to t_k. <= 32 halfspaces per polytope, finite,
+//     of the path sample nearest in time to t_k, or, when the last prediction puts stage k
+//     outside it (a lagging vehicle), the latest earlier polytope holding that predicted
+//     position (never one before stage k-1's). <= 32 halfspaces per polytope, finite,
 //     non-zero normals, indices in range; otherwise dropped.
 //   Without a reference path the vehicle holds the odometry position (and yaw) latched
 //   when holding began, with no corridor constraints (health IDLE): no map is known here
@@ -58,6 +61,7 @@
 #include <string>
 
 #include "gust/core/bus.hpp"
+#include "gust/core/dead_band.hpp"
 #include "gust/core/log.hpp"
 #include "gust/msgs/messages.hpp"
 #include "gust/nmpc/nmpc_component_config.hpp"
@@ -136,6 +140,7 @@ class NmpcComponent {
   bool have_yaw_ = false;
   bool have_force_ = false;
   TimeNs force_received_ = 0;
+  ForceDeadBand dead_band_;
   Eigen::Vector3d force_ = Eigen::Vector3d::Zero();  // after dead band and bound
   std::unique_ptr<Path> path_;
   std::unique_ptr<CorridorData> corridor_;

@@ -27,6 +27,9 @@ struct NmpcComponentConfig {
   // force); each axis is clamped to +-force_bound (the thrust range must stay able to
   // hover against it); an estimate older than force_timeout_s (receive time) is dropped.
   double force_dead_band = 0.5;   // `force_dead_band`, m/s^2, in [0, 5]
+  // `force_dead_band_hysteresis`, m/s^2, in [0, force_dead_band]: an axis past the band
+  // returns to 0 only below force_dead_band minus this (gust/core/dead_band.hpp).
+  double force_dead_band_hysteresis = 0.25;
   double force_bound = 5.0;       // `force_bound`, m/s^2, in (0, 15]
   double force_timeout_s = 1.0;   // `force_timeout_s`, in [0.05, 10]
   // Replan request (REFERENCE.md §Replanning): a prediction stage farther than this from
