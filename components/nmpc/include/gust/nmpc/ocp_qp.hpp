@@ -47,7 +47,7 @@ struct OcpQp {
     VecU r = VecU::Zero();
     VecU u_lower = VecU::Constant(-kInf), u_upper = VecU::Constant(kInf);
     VecX x_lower = VecX::Constant(-kInf), x_upper = VecX::Constant(kInf);
-    VecX x_weight = VecX::Constant(1e3);  // rho_x per state, > 0
+    VecX x_weight = VecX::Constant(1e3);  // rho_x per state, > 0 (0: a hard bound)
     Eigen::Matrix<double, NC, NX> C = Eigen::Matrix<double, NC, NX>::Zero();
     Eigen::Matrix<double, NC, NU> D = Eigen::Matrix<double, NC, NU>::Zero();
     VecC d = VecC::Zero();
@@ -140,7 +140,8 @@ class OcpQpSolver {
   void set_options(const QpOptions& o) { options_ = o; }
   const QpOptions& options() const { return options_; }
 
-  // Solves qp into *sol (overwritten). No allocation.
+  // Solves qp into *sol (overwritten). No allocation. A general-row weight d_weight
+  // that is not > 0 is reported as kNumericalFailure without iterating.
   QpSummary solve(const Qp& qp, Solution* sol);
 
   // Residuals of (sol) for qp: slacks of the soft rows are taken as max(0, violation),
