@@ -59,6 +59,10 @@ endif()
 if(TARGET gust_closed_loop)
   gust_app(gust_bench gust_bench.cpp)
   target_link_libraries(gust_bench PRIVATE gust_closed_loop Threads::Threads)
+  if(TARGET gust_viz_lib)
+    target_link_libraries(gust_bench PRIVATE gust_viz_lib)
+    target_compile_definitions(gust_bench PRIVATE GUST_HAVE_VIZ)
+  endif()
 endif()
 
 # Process supervisor (config/launch/*.yaml).

@@ -19,6 +19,11 @@
 #include "gust/closed_loop/trial.hpp"
 #include "gust/core/app.hpp"
 #include "gust/core/log.hpp"
+#ifdef GUST_HAVE_VIZ
+#include "gust/sim/scenario.hpp"
+#include "gust/viz/report.hpp"
+#include "gust/viz/scenario_report.hpp"
+#endif
 
 namespace {
 
@@ -87,7 +92,12 @@ int main(int argc, char** argv) {
   cli.add_option("--jobs", jobs, "parallel trials")->check(CLI::Range(1, 64))->capture_default_str();
   cli.add_option("--config-dir", config_dir, "folder with the component YAML files")->capture_default_str();
   cli.add_option("--log-level", log_level, "component log level")->capture_default_str();
-  std::string trace_file;
+  std::string trace_file, report_dir;
+#ifdef GUST_HAVE_VIZ
+  cli.add_option("--report", report_dir,
+                 "write DIR/index.html: the table, success vs force, top views coloured by a_y and "
+                 "estimated vs true force (first seed of every cell)");
+#endif
   cli.add_option("--trace", trace_file,
                  "write every trial's trace (10 Hz: true p, v, a_cmd, true and estimated force, clearance) as CSV");
   CLI11_PARSE(cli, argc, argv);
@@ -176,6 +186,9 @@ int main(int argc, char** argv) {
     std::printf("%-18s %-14s %6s %8s %10s %10s %10s %10s %8s %9s\n", "method", "force", "trials", "success", "time s",
                 "cost", "clear m", "path err m", "replans", "nmpc ms");
     std::string json = "[";
+#ifdef GUST_HAVE_VIZ
+    std::vector<gust::viz::ReportRow> report_rows;
+#endif
     for (const auto& c : cells) {
       int ok = 0;
       double time_sum = 0, cost_sum = 0, replans = 0;
@@ -201,6 +214,10 @@ int main(int argc, char** argv) {
       std::printf("%-18s %-14s %6zu %8.2f %10s %10s %10s %10s %8.2f %9s\n", to_string(c.method), force.c_str(),
                   c.trials.size(), rate, num(tt, 2).c_str(), num(cost, 2).c_str(), num(clear, 3).c_str(),
                   num(path_error, 3).c_str(), replans / n, num(median(ms), 3).c_str());
+#ifdef GUST_HAVE_VIZ
+      report_rows.push_back(gust::viz::ReportRow{scenario, to_string(c.method), c.force, static_cast<int>(c.trials.size()),
+                                                 rate, tt, cost, clear, replans / n, median(ms)});
+#endif
       if (json.size() > 1) json += ",";
       json += "{\"scenario\":\"" + scenario + "\",\"method\":\"" + to_string(c.method) + "\",\"force\":" +
               (c.force ? "[" + force + "]" : "null") + ",\"trials\":" + std::to_string(c.trials.size()) +
@@ -208,6 +225,25 @@ int main(int argc, char** argv) {
               num(cost, 3) + ",\"min_clearance_m\":" + num(clear, 3) + ",\"max_path_error_m\":" + num(path_error, 3) + ",\"replans_mean\":" + num(replans / n, 2) +
               ",\"nmpc_ms_median\":" + num(median(ms), 3) + "}";
     }
+#ifdef GUST_HAVE_VIZ
+    if (!report_dir.empty()) {
+      // Top views show the first seed's obstacles (seeds may move the scenario's trees).
+      const gust::sim::Scenario world = gust::sim::load_scenario_file(scenario, first_seed);
+      std::vector<gust::viz::ReportTrace> traces;
+      for (size_t i = 0; i < cells.size(); ++i) {
+        const auto& t = cells[i].trials.front();
+        traces.push_back(gust::viz::ReportTrace{to_string(cells[i].method), cells[i].force, first_seed, t.success,
+                                                t.end_reason, gust::viz::to_report_samples(t.trace)});
+      }
+      gust::viz::ReportOptions options;
+      options.subtitle = "gust_bench --scenario " + scenario + " --methods " + methods +
+                         (forces.empty() ? "" : " --forces '" + forces + "'") + " --seeds " + std::to_string(seeds) +
+                         " · " + gust::version_string();
+      const std::string path = gust::viz::write_report(report_dir, report_rows, traces, gust::viz::report_world(world),
+                                                       options);
+      std::fprintf(stderr, "report: %s\n", path.c_str());
+    }
+#endif
     std::cout << json << "]" << std::endl;
     return 0;
   });
