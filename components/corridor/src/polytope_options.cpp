@@ -4,19 +4,16 @@
 #include <sstream>
 
 #include "gust/core/config.hpp"
+#include "gust/core/validate.hpp"
 
 namespace gust::corridor {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using validate::num;
+using validate::in;
 std::string bad(const std::string& key, double value, const std::string& rule) {
   return key + " = " + num(value) + ": must be " + rule;
 }
-bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 }  // namespace
 
 std::string PolytopeOptions::validate() const {

@@ -4,20 +4,15 @@
 #include <sstream>
 
 #include "gust/core/config.hpp"
+#include "gust/core/validate.hpp"
 
 namespace gust::force_estimator {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-ConfigIssue issue(const std::string& key, double value, const std::string& rule) {
-  return {key, num(value) + " must be " + rule};
-}
-bool pos(double v) { return std::isfinite(v) && v > 0; }
-bool nonneg(double v) { return std::isfinite(v) && v >= 0; }
+using validate::num;
+using validate::issue;
+using validate::pos;
+using validate::nonneg;
 }  // namespace
 
 std::optional<ConfigIssue> EstimatorConfig::validate() const {

@@ -9,16 +9,13 @@
 
 #include "gust/core/math.hpp"
 #include "gust/frontend/occupancy_checker.hpp"
+#include "gust/core/validate.hpp"
 
 namespace gust::frontend {
 
 namespace {
+using validate::num;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 msg::PlannerState to_msg(PlannerState s) {
   switch (s) {

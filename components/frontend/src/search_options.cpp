@@ -6,27 +6,24 @@
 #include <utility>
 
 #include "gust/core/config.hpp"
+#include "gust/core/validate.hpp"
 
 namespace gust::frontend {
 
 namespace {
+using validate::num;
+using validate::in;
 
 struct Issue {
   std::string key;
   std::string message;  // "<value>: must be <rule>"
 };
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 Issue issue(const std::string& key, double value, const std::string& rule) {
   return {key, num(value) + ": must be " + rule};
 }
 
-bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 bool open_low(double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; }
 
 std::optional<Issue> first_issue(const SearchOptions& o) {

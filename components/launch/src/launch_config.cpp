@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "gust/core/config.hpp"
+#include "gust/core/validate.hpp"
 
 namespace gust::launch {
 
@@ -25,6 +26,7 @@ const char* to_string(DdsArgs d) {
 }
 
 namespace {
+using validate::num;
 
 RestartPolicy parse_restart(const std::string& s) {
   if (s == "on-failure") return RestartPolicy::kOnFailure;
@@ -38,11 +40,6 @@ DdsArgs parse_dds_args(const std::string& s) {
   return DdsArgs::kAppend;
 }
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 bool valid_name(const std::string& n) {
   if (n.empty() || n == "launch") return false;

@@ -4,18 +4,13 @@
 #include <sstream>
 
 #include "gust/core/config.hpp"
+#include "gust/core/validate.hpp"
 
 namespace gust::mapping {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-ConfigIssue issue(const std::string& key, double value, const std::string& rule) {
-  return {key, num(value) + " must be " + rule};
-}
+using validate::num;
+using validate::issue;
 bool open_unit(double v, double lo, double hi) { return std::isfinite(v) && v > lo && v < hi; }
 }  // namespace
 

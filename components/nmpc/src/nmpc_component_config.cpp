@@ -4,17 +4,14 @@
 #include <sstream>
 
 #include "gust/core/config.hpp"
+#include "gust/core/validate.hpp"
 
 namespace gust::nmpc {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
-bool in_open_lo(double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; }
+using validate::num;
+using validate::in;
+using validate::in_open_lo;
 }  // namespace
 
 std::string NmpcComponentConfig::validate() const {

@@ -5,20 +5,15 @@
 #include <vector>
 
 #include "gust/core/config.hpp"
+#include "gust/core/validate.hpp"
 
 namespace gust::nmpc {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-ConfigIssue issue(const std::string& key, double value, const std::string& rule) {
-  return {key, num(value) + " must be " + rule};
-}
-bool nonneg(double v) { return std::isfinite(v) && v >= 0; }
-bool pos(double v) { return std::isfinite(v) && v > 0; }
+using validate::num;
+using validate::issue;
+using validate::pos;
+using validate::nonneg;
 
 std::optional<ConfigIssue> check_weights(const std::string& prefix, const CostWeights& w) {
   const std::pair<const char*, double> scalars[] = {

@@ -3,18 +3,13 @@
 
 #include "gust/core/config.hpp"
 #include "gust/viz/scene.hpp"
+#include "gust/core/validate.hpp"
 
 namespace gust::viz {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-ConfigIssue issue(const std::string& key, double value, const std::string& rule) {
-  return {key, num(value) + " must be " + rule};
-}
+using validate::num;
+using validate::issue;
 bool rate_ok(double hz) { return std::isfinite(hz) && hz >= 0.1 && hz <= 200.0; }
 }  // namespace
 

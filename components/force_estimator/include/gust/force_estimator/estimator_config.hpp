@@ -8,17 +8,15 @@
 #include <optional>
 #include <string>
 
+#include "gust/core/validate.hpp"
+
 namespace gust {
 class ConfigNode;
 }
 
 namespace gust::force_estimator {
 
-// A rejected field: the dotted YAML key and "value must be rule".
-struct ConfigIssue {
-  std::string key;
-  std::string message;
-};
+using ConfigIssue = gust::ConfigIssue;  // gust/core/validate.hpp
 
 struct EstimatorConfig {
   // --- vehicle (`vehicle.*`)

@@ -7,17 +7,15 @@
 #include <optional>
 #include <string>
 
+#include "gust/core/validate.hpp"
+
 namespace gust {
 class ConfigNode;
 }
 
 namespace gust::mapping {
 
-// A rejected field: the YAML key, the offending value and the rule it breaks.
-struct ConfigIssue {
-  std::string key;
-  std::string message;  // "0.05 must be > min_range (0.1)"
-};
+using ConfigIssue = gust::ConfigIssue;  // gust/core/validate.hpp
 
 struct MapBuilderConfig {
   double resolution = 0.1;      // m, voxel edge; key `resolution`, in [0.01, 2]

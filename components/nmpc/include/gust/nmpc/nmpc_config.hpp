@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 
+#include "gust/core/validate.hpp"
 #include "gust/nmpc/frs.hpp"
 #include "gust/nmpc/model.hpp"
 #include "gust/nmpc/ocp_qp.hpp"
@@ -26,10 +27,7 @@ class ConfigNode;
 
 namespace gust::nmpc {
 
-struct ConfigIssue {
-  std::string key;      // YAML key path, e.g. "weights.rate"
-  std::string message;  // "-1 must be >= 0"
-};
+using ConfigIssue = gust::ConfigIssue;  // gust/core/validate.hpp
 
 struct CostWeights {
   double position = 7.0;           // 1/m^2

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "gust/core/time.hpp"
+#include "gust/core/validate.hpp"
 #include "gust/viz/geometry.hpp"
 
 namespace gust {
@@ -33,10 +34,7 @@ class ConfigNode;
 
 namespace gust::viz {
 
-struct ConfigIssue {
-  std::string key;
-  std::string message;
-};
+using ConfigIssue = gust::ConfigIssue;  // gust/core/validate.hpp
 
 // config/viz.yaml (all keys optional; these are the defaults).
 struct SceneOptions {
