@@ -52,3 +52,15 @@ estimator:
     max_rotor_gap_s: 0.05          # s, no dynamics factor across a longer rotor gap
     max_rotor_wait_s: 0.03         # s of IMU time a keyframe waits for rotor speeds
     buffer_s: 2.0                  # s of raw samples kept before initialisation
+# Force statistics (ForceStatistics): the nominal force planning uses and the per-axis bound
+# on the residual |F - nominal| that the NMPC's reachable set covers.
+statistics:
+  nominal_horizon_s: 2.0           # s, per-axis median of the valid estimates over this horizon
+  residual_window_s: 4.0           # s, window of the residual quantile
+  residual_quantile: 0.95          # quantile of |F - nominal| in the bound
+  sigma_gain: 2.0                  # bound += sigma_gain x the estimate's 1-sigma
+  min_samples: 5                   # valid estimates before nominal_valid
+  step_threshold: 0.8              # m/s^2: a step moves the estimate by more than this ...
+  step_bound_factor: 1.5           # ... and by more than this x the residual bound ...
+  step_samples: 4                  # ... on this many consecutive keyframes: restart the nominal
+  max_gap_s: 1.0                   # s without a valid estimate: restart the statistics

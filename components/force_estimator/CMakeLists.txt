@@ -3,6 +3,7 @@
 add_library(gust_force_estimator_lib
   src/estimator_config.cpp
   src/factors.cpp
+  src/force_statistics.cpp
   src/preintegration.cpp
   src/sliding_window_estimator.cpp
 )

@@ -1,6 +1,7 @@
 add_executable(gust_force_estimator_tests
   estimator_test.cpp
   factors_test.cpp
+  force_statistics_test.cpp
 )
 target_link_libraries(gust_force_estimator_tests PRIVATE gust_force_estimator_lib
   GTest::gtest_main gust_warnings)

@@ -6,6 +6,7 @@
 
 #include "gust/core/config.hpp"
 #include "gust/core/math.hpp"
+#include "gust/force_estimator/force_statistics.hpp"
 #include "gust/force_estimator/sliding_window_estimator.hpp"
 
 namespace gust::force_estimator {
@@ -27,7 +28,14 @@ std::string load_error(const std::string& yaml) {
 TEST(EstimatorConfig, ShippedFileLoadsToTheDefaults) {
   ConfigNode root = ConfigNode::load_file(std::string(GUST_SOURCE_DIR) + "/config/force_estimator.yaml");
   const EstimatorConfig c = EstimatorConfig::load(root.child("estimator"));
+  const ForceStatisticsOptions st = ForceStatisticsOptions::load(root.child("statistics"));
   root.finish();
+  const ForceStatisticsOptions sd;
+  EXPECT_DOUBLE_EQ(st.nominal_horizon_s, sd.nominal_horizon_s);
+  EXPECT_DOUBLE_EQ(st.residual_quantile, sd.residual_quantile);
+  EXPECT_DOUBLE_EQ(st.sigma_gain, sd.sigma_gain);
+  EXPECT_DOUBLE_EQ(st.step_threshold, sd.step_threshold);
+  EXPECT_EQ(st.step_samples, sd.step_samples);
   const EstimatorConfig d;
   EXPECT_EQ(c.window_size, d.window_size);
   EXPECT_DOUBLE_EQ(c.thrust_coefficient, d.thrust_coefficient);

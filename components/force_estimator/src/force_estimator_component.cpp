@@ -56,12 +56,13 @@ msg::EstimateStatus to_msg(EstimateStatus s) {
 ForceEstimatorComponentConfig ForceEstimatorComponentConfig::load(const ConfigNode& root) {
   ForceEstimatorComponentConfig c;
   c.estimator = EstimatorConfig::load(root.child("estimator"));
+  c.statistics = ForceStatisticsOptions::load(root.child("statistics"));
   c.odometry_decimation = root.get<int>("odometry_decimation", c.odometry_decimation, in_range(1, 100));
   return c;
 }
 
 ForceEstimatorComponent::ForceEstimatorComponent(Bus& bus, const ForceEstimatorComponentConfig& config)
-    : bus_(bus), config_(config), estimator_(config.estimator) {
+    : bus_(bus), config_(config), estimator_(config.estimator), statistics_(config.statistics) {
   if (config_.odometry_decimation < 1 || config_.odometry_decimation > 100)
     throw std::invalid_argument("odometry_decimation: " + std::to_string(config_.odometry_decimation) +
                                 " must be in [1, 100]");
@@ -152,6 +153,16 @@ void ForceEstimatorComponent::publish_force(const ForceEstimate& e, const SolveS
   m.valid(e.valid);
   m.window_size(static_cast<uint32_t>(e.window_size));
   m.solve_ms(e.solve_ms);
+  const uint32_t steps_before = statistics_.output().step_count;
+  const ForceStatisticsOutput& st = statistics_.update(e.stamp, e.force, e.force_sigma, e.valid);
+  if (st.step_count != steps_before)
+    spdlog::info("force_estimator: force step at keyframe {}: nominal now ({:.2f}, {:.2f}, {:.2f}) m/s^2", e.stamp,
+                 st.nominal.x(), st.nominal.y(), st.nominal.z());
+  m.nominal_force(msgs::to_msg(st.nominal));
+  m.residual_bound(msgs::to_msg(st.residual_bound));
+  m.nominal_valid(st.valid);
+  m.step_count(st.step_count);
+  m.last_step_ns(st.last_step);
   force_pub_.publish(m);
   ++published_forces_;
   if (e.valid) ++valid_forces_;

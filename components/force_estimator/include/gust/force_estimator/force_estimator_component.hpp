@@ -22,6 +22,11 @@
 //     accelerometer bias, status (INITIALIZING / OK / DEGRADED / INVALID), valid (status
 //     OK or DEGRADED, every sigma <= validity.max_force_sigma, enough keyframes since
 //     (re)initialisation), window size and the keyframe's update time. Stamp = keyframe time.
+//     Plus the force statistics (ForceStatistics, force_statistics.hpp): nominal_force (per-axis
+//     median of the valid estimates over statistics.nominal_horizon_s, restarted on a
+//     detected step), residual_bound (quantile of |force - nominal| + sigma_gain * sigma),
+//     nominal_valid, step_count and last_step_ns. Planning uses the nominal force, the
+//     NMPC's reachable set the residual bound.
 //   odometry (msg::Odometry, sensor class), at IMU rate (every `odometry_decimation`-th
 //     accepted IMU sample) once the window is initialised: p, v, q, bias-corrected body
 //     rate propagated from the newest window keyframe, with sigmas growing since that
@@ -43,6 +48,7 @@
 #include "gust/core/config.hpp"
 #include "gust/core/log.hpp"
 #include "gust/force_estimator/estimator_config.hpp"
+#include "gust/force_estimator/force_statistics.hpp"
 #include "gust/force_estimator/sliding_window_estimator.hpp"
 #include "gust/msgs/messages.hpp"
 
@@ -50,6 +56,7 @@ namespace gust::force_estimator {
 
 struct ForceEstimatorComponentConfig {
   EstimatorConfig estimator;    // section `estimator` (EstimatorConfig::load)
+  ForceStatisticsOptions statistics;  // section `statistics` (nominal force, residual bound)
   int odometry_decimation = 1;  // `odometry_decimation`, in [1, 100]: publish every N-th IMU sample
 
   // Reads the whole file (top-level keys above); throws ConfigError naming the key.
@@ -80,6 +87,7 @@ class ForceEstimatorComponent {
   uint64_t published_forces() const { return published_forces_; }
   uint64_t published_odometry() const { return published_odometry_; }
   uint64_t valid_forces() const { return valid_forces_; }
+  const ForceStatisticsOutput& statistics() const { return statistics_.output(); }
   // Keyframe updates that hit the solve-time cap.
   uint64_t time_capped_solves() const { return time_capped_; }
 
@@ -97,6 +105,7 @@ class ForceEstimatorComponent {
   Bus& bus_;
   ForceEstimatorComponentConfig config_;
   SlidingWindowEstimator estimator_;
+  ForceStatistics statistics_;
   Publisher<msg::ExternalForce> force_pub_;
   Publisher<msg::Odometry> odom_pub_;
   std::vector<ForceEstimate> estimates_;  // reused by process()

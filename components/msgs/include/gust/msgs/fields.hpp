@@ -36,7 +36,8 @@ GUST_REFLECT(msg::Odometry, GUST_FIELD(header), GUST_FIELD(position), GUST_FIELD
              GUST_FIELD(velocity_sigma), GUST_FIELD(status));
 GUST_REFLECT(msg::ExternalForce, GUST_FIELD(header), GUST_FIELD(force), GUST_FIELD(sigma),
              GUST_FIELD(accel_bias), GUST_FIELD(status), GUST_FIELD(valid), GUST_FIELD(window_size),
-             GUST_FIELD(solve_ms));
+             GUST_FIELD(solve_ms), GUST_FIELD(nominal_force), GUST_FIELD(residual_bound),
+             GUST_FIELD(nominal_valid), GUST_FIELD(step_count), GUST_FIELD(last_step_ns));
 GUST_REFLECT(msg::OccupancyMap, GUST_FIELD(header), GUST_FIELD(revision), GUST_FIELD(resolution),
              GUST_FIELD(min_bound), GUST_FIELD(max_bound), GUST_FIELD(center), GUST_FIELD(octomap_binary));
 GUST_REFLECT(msg::Goal, GUST_FIELD(header), GUST_FIELD(id), GUST_FIELD(x), GUST_FIELD(y), GUST_FIELD(z),
