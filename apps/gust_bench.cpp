@@ -192,6 +192,7 @@ int main(int argc, char** argv) {
     for (const auto& c : cells) {
       int ok = 0;
       double time_sum = 0, cost_sum = 0, replans = 0;
+      int replans_max = 0, brakes = 0, unconstrained = 0, fallbacks = 0, nmpc_failures = 0, refused = 0;
       double clear = std::numeric_limits<double>::infinity(), path_error = 0;
       std::vector<double> ms;
       for (const auto& t : c.trials) {
@@ -203,6 +204,12 @@ int main(int argc, char** argv) {
         clear = std::min(clear, t.min_clearance_m);
         path_error = std::max(path_error, t.max_path_error_m);
         replans += t.replans;
+        replans_max = std::max(replans_max, t.replans);
+        brakes += t.brake_events;
+        unconstrained += t.unconstrained_cycles;
+        fallbacks += t.corridor_fallbacks;
+        nmpc_failures += t.nmpc_failures;
+        refused += t.refused_forces;
         ms.insert(ms.end(), t.nmpc_ms.begin(), t.nmpc_ms.end());
       }
       const double n = static_cast<double>(c.trials.size());
@@ -223,6 +230,11 @@ int main(int argc, char** argv) {
               (c.force ? "[" + force + "]" : "null") + ",\"trials\":" + std::to_string(c.trials.size()) +
               ",\"success_rate\":" + num(rate, 3) + ",\"traj_time_s\":" + num(tt, 3) + ",\"control_cost\":" +
               num(cost, 3) + ",\"min_clearance_m\":" + num(clear, 3) + ",\"max_path_error_m\":" + num(path_error, 3) + ",\"replans_mean\":" + num(replans / n, 2) +
+              ",\"replans_max\":" + std::to_string(replans_max) + ",\"brake_events\":" + std::to_string(brakes) +
+              ",\"corridor_fallback_cycles\":" + std::to_string(fallbacks) +
+              ",\"unconstrained_cycles\":" + std::to_string(unconstrained) +
+              ",\"nmpc_failed_cycles\":" + std::to_string(nmpc_failures) +
+              ",\"refused_forces\":" + std::to_string(refused) +
               ",\"nmpc_ms_median\":" + num(median(ms), 3) + "}";
     }
 #ifdef GUST_HAVE_VIZ

@@ -50,6 +50,11 @@ component:                # the gust_nmpc process (nmpc_component_config.hpp)
   force_dead_band_hysteresis: 0.25 # m/s^2: an axis past the band returns to 0 below 0.25
   force_bound: 5.0        # m/s^2 per axis clamp of the nominal force
   force_timeout_s: 1.0    # an external_force older than this is dropped (force 0)
+  force_envelope: 9.81    # m/s^2 per axis: a larger estimate is a fault, refused (<= (max_thrust_g - 1) g)
+  adaptive_disturbance_bound: true  # FRS bound = the estimator's residual_bound, clamped below
+  disturbance_bound_min: 0.3        # m/s^2, floor of the adaptive FRS bound
+  disturbance_bound_max: 1.5        # m/s^2, ceiling (and the bound while the force is unknown)
+  corridor_wait_s: 0.3    # s a new path flies inside the previous polytopes before braking for its corridor
   replan_reference_distance: 1.0  # m, prediction stage vs its reference sample
   max_consecutive_failures: 2     # more failed solves in a row -> replan request
   replan_odometry_distance: 2.0   # m, odometry vs the previous prediction

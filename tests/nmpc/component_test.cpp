@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <array>
 #include <limits>
 
 #include <Eigen/Eigenvalues>
@@ -192,6 +193,7 @@ TEST(NmpcComponent, WithoutAReferenceHoldsPosition) {
 
 TEST(NmpcComponent, FollowsAStraightPathInsideItsCorridor) {
   Loop loop(scenario("hover.yaml"));
+  loop.forward_force = true;  // still air, known: the reachable set of frs.disturbance_bound
   const Eigen::Vector3d a(0, 0, 1.2), b(4, 0, 1.2);
   const msg::ReferencePath path = straight_path(3, a, b, 1.0, 1.0, kNsPerSec);
   const Eigen::Vector3d lo(-1.0, -0.6, 0.7), hi(5.0, 0.6, 1.8);
@@ -352,7 +354,17 @@ TEST(NmpcComponent, DropsAndCountsBadInputsAndNeverPublishesNonFiniteSetpoints) 
                 vec(sp.acceleration()).allFinite() && std::isfinite(sp.yaw()));
     EXPECT_LT((vec(sp.position()) - Eigen::Vector3d(1, 2, 1.5)).norm(), 1e-3);
   }
-  for (const auto& s : statuses.samples) EXPECT_EQ(s.health(), msg::NMPC_IDLE) << s.reason();
+  // The refused force is reported for force_timeout_s (1 s), then the hold is IDLE again.
+  for (const auto& s : statuses.samples) {
+    if (s.header().stamp_ns() > kNsPerSec && s.header().stamp_ns() < 1900 * kNsPerMs) {
+      EXPECT_EQ(s.health(), msg::NMPC_DEGRADED);
+      EXPECT_NE(s.reason().find("external_force refused: force: non-finite"), std::string::npos) << s.reason();
+      EXPECT_EQ(s.refused_forces(), 1u);
+    } else if (s.header().stamp_ns() < kNsPerSec) {
+      EXPECT_EQ(s.health(), msg::NMPC_IDLE) << s.reason();
+    }
+  }
+  EXPECT_EQ(statuses.samples.back().rejected_corridors(), 2u);
 }
 
 TEST(NmpcComponent, LostOdometryIsReportedAndTheSetpointHoldsTheLastPrediction) {
@@ -403,6 +415,8 @@ TEST(NmpcComponent, ReplanRequestWhenTheReferenceIsOutOfReach) {
   bus.run_until(200 * kNsPerMs);
   const msg::ReferencePath path = straight_path(9, {3, 0, 1}, {5, 0, 1}, 1.0, 1.0, bus.now());
   path_pub.publish(path);
+  auto corridor_pub = bus.advertise<msg::Corridor>("corridor");
+  corridor_pub.publish(one_box_corridor(path, box({-1, -1, 0}, {6, 1, 2})));
   bus.run_until(400 * kNsPerMs);
   ASSERT_FALSE(statuses.samples.empty());
   const auto& s = statuses.samples.back();
@@ -413,6 +427,163 @@ TEST(NmpcComponent, ReplanRequestWhenTheReferenceIsOutOfReach) {
   EXPECT_NEAR(s.tracking_error(), (ref - Eigen::Vector3d(0, 0, 1)).norm(), 1e-9);
   EXPECT_GT(s.tracking_error(), 3.0);
   EXPECT_GE(nmpc.counters().replan_requests, 1u);
+}
+
+// ---- never unconstrained (issues 16 and 20) ------------------------------------------
+
+// Worst margin of the body (radius r) to the inside of the box [lo, hi] over the truth
+// samples from t_from on.
+double worst_box_margin(const std::vector<msg::GroundTruth>& truth, const Eigen::Vector3d& lo,
+                        const Eigen::Vector3d& hi, TimeNs t_from, double r) {
+  double worst = std::numeric_limits<double>::infinity();
+  for (const auto& g : truth) {
+    if (g.header().stamp_ns() < t_from) continue;
+    const Eigen::Vector3d p = vec(g.position());
+    worst = std::min({worst, (p - lo).minCoeff() - r, (hi - p).minCoeff() - r});
+  }
+  return worst;
+}
+
+TEST(NmpcComponent, APathWithoutACorridorIsNotFlownFromRest) {
+  Loop loop(scenario("hover.yaml"));
+  const Eigen::Vector3d start = loop.sim.simulator().scenario().start_position;
+  loop.bus.run_until(500 * kNsPerMs);
+  loop.path_pub.publish(straight_path(1, start, start + Eigen::Vector3d(3, 0, 0), 1.0, 1.0, loop.bus.now()));
+  loop.bus.run_until(3 * kNsPerSec);
+  double worst = 0;
+  for (const auto& g : loop.truth.samples) worst = std::max(worst, (vec(g.position()) - start).norm());
+  EXPECT_LT(worst, 0.05) << "m from the start: the vehicle moved without constraints";
+  const auto& st = loop.statuses.samples.back();
+  EXPECT_EQ(st.health(), msg::NMPC_DEGRADED);
+  EXPECT_EQ(st.constraint_source(), msg::CONSTRAINT_NONE);
+  EXPECT_NE(st.reason().find("braking to a hold: no corridor for path 1 yet"), std::string::npos) << st.reason();
+  EXPECT_EQ(st.brake_events(), 1u);
+}
+
+TEST(NmpcComponent, StrayAndInvalidCorridorsAreNotAdopted) {
+  Loop loop(scenario("hover.yaml"));
+  const Eigen::Vector3d a(0, 0, 1.2), b(4, 0, 1.2);
+  const msg::ReferencePath path = straight_path(3, a, b, 1.0, 1.0, kNsPerSec);
+  const Eigen::Vector3d lo(-1.0, -0.6, 0.7), hi(5.0, 0.6, 1.8);
+  loop.bus.run_until(kNsPerSec - 100 * kNsPerMs);
+  loop.path_pub.publish(path);
+  loop.corridor_pub.publish(one_box_corridor(path, box(lo, hi)));
+  loop.bus.run_until(2 * kNsPerSec);
+  // While it flies: a corridor of an earlier path (stray / a restarted corridor process's
+  // stale one), an empty one for a path not known yet, one with normals of 1e6, one with
+  // 0 halfspaces, one whose polytope does not hold the path. None may replace the box.
+  msg::ReferencePath old_path = straight_path(2, a, b, 1.0, 1.0, kNsPerSec);
+  loop.corridor_pub.publish(one_box_corridor(old_path, box({-9, -9, -9}, {9, 9, 9})));
+  msg::Corridor huge = one_box_corridor(path, box(lo, hi));
+  for (auto& h : huge.polytopes()[0].halfspaces()) h.normal(msgs::to_msg(Eigen::Vector3d(1e6 * vec(h.normal()))));
+  loop.corridor_pub.publish(huge);
+  msg::Corridor none = one_box_corridor(path, msg::Polytope{});
+  loop.corridor_pub.publish(none);
+  loop.bus.run_until(2500 * kNsPerMs);
+  const NmpcCounters& c = loop.nmpc.counters();
+  EXPECT_EQ(c.rejected_corridors, 3u);
+  // The current path's corridor was refused (invalid): braking inside the box.
+  const auto& st = loop.statuses.samples.back();
+  EXPECT_EQ(st.health(), msg::NMPC_DEGRADED);
+  EXPECT_EQ(st.constraint_source(), msg::CONSTRAINT_PREVIOUS_CORRIDOR);
+  EXPECT_NE(st.reason().find("braking to a hold"), std::string::npos) << st.reason();
+  loop.bus.run_until(5 * kNsPerSec);
+  EXPECT_GE(worst_box_margin(loop.truth.samples, lo, hi, kNsPerSec, 0.22), 0.0);
+  EXPECT_LT(vec(loop.truth.samples.back().velocity()).norm(), 0.1) << "braked to a hold";
+  EXPECT_EQ(c.brake_events, 1u);
+  // A valid corridor for the path again: tracking resumes to the end.
+  loop.corridor_pub.publish(one_box_corridor(path, box(lo, hi)));
+  loop.bus.run_until(path.samples().back().t_ns() + 4 * kNsPerSec);
+  EXPECT_EQ(loop.statuses.samples.back().health(), msg::NMPC_OK) << loop.statuses.samples.back().reason();
+  EXPECT_LT((vec(loop.truth.samples.back().position()) - b).norm(), 0.1);
+  EXPECT_GE(worst_box_margin(loop.truth.samples, lo, hi, kNsPerSec, 0.22), 0.0);
+}
+
+TEST(NmpcComponent, ANewPathFliesInsideThePreviousPolytopesUntilItsCorridorComes) {
+  Loop loop(scenario("hover.yaml"));
+  const Eigen::Vector3d a(0, 0, 1.2), b(6, 0, 1.2);
+  const msg::ReferencePath path = straight_path(1, a, b, 1.5, 1.5, 500 * kNsPerMs);
+  const Eigen::Vector3d lo(-1.0, -0.6, 0.7), hi(7.0, 0.6, 1.8);
+  loop.bus.run_until(400 * kNsPerMs);
+  loop.path_pub.publish(path);
+  loop.corridor_pub.publish(one_box_corridor(path, box(lo, hi)));
+  loop.bus.run_until(2500 * kNsPerMs);
+  // A new path that turns out of the box at once (toward y = 3); its corridor never comes.
+  const Eigen::Vector3d p_now = vec(loop.truth.samples.back().position());
+  const msg::ReferencePath turn = straight_path(2, p_now, p_now + Eigen::Vector3d(0.5, 3, 0), 1.5, 3.0, loop.bus.now());
+  loop.path_pub.publish(turn);
+  loop.bus.run_until(2600 * kNsPerMs);
+  EXPECT_EQ(loop.statuses.samples.back().constraint_source(), msg::CONSTRAINT_PREVIOUS_CORRIDOR);
+  EXPECT_EQ(loop.statuses.samples.back().health(), msg::NMPC_DEGRADED);
+  loop.bus.run_until(6 * kNsPerSec);
+  EXPECT_GE(worst_box_margin(loop.truth.samples, lo, hi, 0, 0.22), -0.02) << "left the last valid polytope";
+  const auto& st = loop.statuses.samples.back();
+  EXPECT_NE(st.reason().find("braking to a hold: no corridor for path 2 within 0.30 s"), std::string::npos)
+      << st.reason();
+  EXPECT_GT(st.corridor_fallbacks(), 50u);
+  EXPECT_EQ(st.brake_events(), 1u);
+  EXPECT_LT(vec(loop.truth.samples.back().velocity()).norm(), 0.1);
+  EXPECT_FALSE(loop.sim.finished());
+}
+
+TEST(NmpcComponent, AForceOutsideTheEnvelopeIsRefusedAndNotFlownAgainst) {
+  Loop loop(scenario("hover.yaml"));
+  const Eigen::Vector3d start = loop.sim.simulator().scenario().start_position;
+  int sent = 0;
+  loop.bus.timer(50 * kNsPerMs, [&] {
+    if (loop.bus.now() < 500 * kNsPerMs) return;
+    msg::ExternalForce f;
+    f.header(msgs::make_header(loop.bus.now(), static_cast<uint32_t>(sent++), "world"));
+    f.force(msgs::to_msg(Eigen::Vector3d(0, 0, 1e6)));
+    f.nominal_force(f.force());
+    f.nominal_valid(true);
+    f.valid(true);
+    f.status(msg::ESTIMATE_OK);
+    loop.force_pub.publish(f);
+  });
+  loop.bus.run_until(3 * kNsPerSec);
+  double worst = 0;
+  for (const auto& g : loop.truth.samples) worst = std::max(worst, (vec(g.position()) - start).norm());
+  EXPECT_LT(worst, 0.03);
+  EXPECT_EQ(loop.nmpc.counters().rejected_forces, static_cast<uint64_t>(sent));
+  const auto& st = loop.statuses.samples.back();
+  EXPECT_EQ(st.health(), msg::NMPC_DEGRADED);
+  EXPECT_NE(st.reason().find("outside the physical envelope +-9.81"), std::string::npos) << st.reason();
+  // The force is unknown: the reachable set covers the most it may.
+  EXPECT_EQ(vec(st.disturbance_bound()), Eigen::Vector3d::Constant(1.5));
+}
+
+TEST(NmpcComponent, TheReachableSetUsesThePublishedResidualBound) {
+  const auto final_status = [](const Eigen::Vector3d& residual, std::array<double, 6>* q_end) {
+    Loop loop(scenario("hover.yaml"));
+    loop.bus.timer(50 * kNsPerMs, [&] {
+      msg::ExternalForce f;
+      f.header(msgs::make_header(loop.bus.now(), 0, "world"));
+      f.force(msgs::to_msg(Eigen::Vector3d(0.0, 0.7, 0.0)));
+      f.nominal_force(msgs::to_msg(Eigen::Vector3d(0.0, 0.2, 0.0)));  // inside the dead band
+      f.residual_bound(msgs::to_msg(residual));
+      f.nominal_valid(true);
+      f.valid(true);
+      f.status(msg::ESTIMATE_OK);
+      f.sigma(msgs::to_msg(Eigen::Vector3d::Constant(0.1)));
+      loop.force_pub.publish(f);
+    });
+    loop.bus.run_until(2 * kNsPerSec);
+    *q_end = loop.predictions.samples.back().stages().back().safe_ellipsoid();
+    return loop.statuses.samples.back();
+  };
+  std::array<double, 6> q_small{}, q_large{};
+  const msg::NmpcStatus small = final_status({0.1, 0.1, 0.1}, &q_small);
+  const msg::NmpcStatus large = final_status({1.0, 0.2, 4.0}, &q_large);
+  // Clamped to [0.3, 1.5]; y carries the 0.2 m/s^2 the dead band left out of the model.
+  EXPECT_TRUE(vec(small.disturbance_bound()).isApprox(Eigen::Vector3d(0.3, 0.3, 0.3), 1e-12))
+      << vec(small.disturbance_bound()).transpose();
+  EXPECT_TRUE(vec(large.disturbance_bound()).isApprox(Eigen::Vector3d(1.0, 0.4, 1.5), 1e-12))
+      << vec(large.disturbance_bound()).transpose();
+  EXPECT_EQ(small.health(), msg::NMPC_IDLE) << small.reason();
+  // The safe ellipsoid at the horizon's end grows with the bound on each axis.
+  EXPECT_GT(q_large[0], 2.0 * q_small[0]);  // xx
+  EXPECT_GT(q_large[5], 3.0 * q_small[5]);  // zz
 }
 
 std::vector<double> setpoint_trace() {

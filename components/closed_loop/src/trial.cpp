@@ -66,10 +66,11 @@ TrialResult run_trial_here(const TrialSpec& spec) {
   scenario.autopilot.observer = spec.method == Method::kUnawareObserver;
 
   auto fe = load_component_config<force_estimator::ForceEstimatorComponentConfig>(spec.config_dir, "force_estimator");
-  // The estimator models the vehicle that flies (the sim's nominal parameters).
-  fe.estimator.mass_kg = scenario.vehicle.mass_kg;
-  fe.estimator.thrust_coefficient = scenario.vehicle.thrust_coefficient;
-  fe.estimator.drag_coefficient = scenario.vehicle.drag_coefficient;
+  // The estimator is configured with the vehicle's model (the scenario's `vehicle_model`,
+  // by default the vehicle itself), as it would be on a real vehicle.
+  fe.estimator.mass_kg = scenario.model.mass_kg;
+  fe.estimator.thrust_coefficient = scenario.model.thrust_coefficient;
+  fe.estimator.drag_coefficient = scenario.model.drag_coefficient;
   // Lockstep trials are reproducible: bound the solve by iterations only, not wall time.
   fe.estimator.max_solve_time_s = 10.0;
   auto mapping_cfg = load_component_config<mapping::MappingComponentConfig>(spec.config_dir, "mapping");
@@ -151,7 +152,17 @@ TrialResult run_trial_here(const TrialSpec& spec) {
   bus.subscribe<msg::PlannerStatus>("planner_status", [&](const msg::PlannerStatus& s) {
     if (s.state() == msg::PLANNER_REPLAN && s.previous() != msg::PLANNER_REPLAN) ++r.replans;
   });
-  bus.subscribe<msg::NmpcStatus>("nmpc_status", [&](const msg::NmpcStatus& s) { r.nmpc_ms.push_back(s.cycle_ms()); });
+  bus.subscribe<msg::NmpcStatus>("nmpc_status", [&](const msg::NmpcStatus& s) {
+    r.nmpc_ms.push_back(s.cycle_ms());
+    r.corridor_fallbacks = static_cast<int>(s.corridor_fallbacks());
+    r.brake_events = static_cast<int>(s.brake_events());
+    r.rejected_corridors = static_cast<int>(s.rejected_corridors());
+    r.refused_forces = static_cast<int>(s.refused_forces());
+    if (s.health() == msg::NMPC_FAILED && s.path_id() != 0) ++r.nmpc_failures;
+    if (s.path_id() != 0 && s.constraint_source() == msg::CONSTRAINT_NONE &&
+        s.reason().rfind("braking to a hold", 0) != 0)
+      ++r.unconstrained_cycles;
+  });
   Eigen::Vector3d force_est = Eigen::Vector3d::Zero();
   bus.subscribe<msg::ExternalForce>("external_force", [&](const msg::ExternalForce& f) {
     if (f.valid()) force_est = msgs::to_eigen(f.force());

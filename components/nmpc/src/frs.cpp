@@ -80,6 +80,12 @@ FrsPropagator::FrsPropagator(const FrsOptions& options, const ModelParams& model
 void FrsPropagator::compute(const std::array<State, kN + 1>& x, const std::array<Input, kN + 1>& u,
                             const std::array<MatA, kN>& a, const std::array<MatB, kN>& b,
                             SafeEllipsoids* out) const {
+  compute(x, u, a, b, Eigen::Vector3d::Constant(options_.disturbance_bound), out);
+}
+
+void FrsPropagator::compute(const std::array<State, kN + 1>& x, const std::array<Input, kN + 1>& u,
+                            const std::array<MatA, kN>& a, const std::array<MatB, kN>& b,
+                            const Eigen::Vector3d& disturbance_bound, SafeEllipsoids* out) const {
   // Time-varying LQR on the discrete linearisation, terminal cost from a few Riccati
   // iterations at the last stage.
   const MatA qw = options_.lqr_state_weight.asDiagonal();
@@ -99,7 +105,7 @@ void FrsPropagator::compute(const std::array<State, kN + 1>& x, const std::array
   for (int i = 0; i < options_.terminal_iterations; ++i) riccati(a[kN - 1], b[kN - 1], nullptr);
   for (int k = kN - 1; k >= 0; --k) riccati(a[k], b[k], &out->gain[k]);
 
-  const double wm2 = options_.disturbance_bound * options_.disturbance_bound;
+  const Eigen::Vector3d wm2 = disturbance_bound.cwiseAbs2();
   const double r0 = options_.initial_radius;
   const Eigen::Vector3d body(options_.body_radius * options_.body_radius,
                              options_.body_radius * options_.body_radius,
@@ -114,7 +120,7 @@ void FrsPropagator::compute(const std::array<State, kN + 1>& x, const std::array
     MatA phi;
     std::array<MatA, 3> w;
     closed_loop_step(out->gamma[k], model_.ts, &phi, &w);
-    for (auto& wi : w) wi *= model_.ts * wm2;
+    for (int i = 0; i < 3; ++i) w[i] *= model_.ts * wm2[i];
     if (options_.propagation == FrsPropagation::kExact) {
       const MatA pe = phi.lazyProduct(out->error_set[k]);
       const MatA mapped = pe.lazyProduct(phi.transpose());

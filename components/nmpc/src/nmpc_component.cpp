@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gust/core/math.hpp"
+#include "gust/msgs/validate.hpp"
 
 namespace gust::nmpc {
 
@@ -20,6 +21,13 @@ std::string fmt(const char* f, double a, double b = 0.0) {
   char buf[160];
   std::snprintf(buf, sizeof(buf), f, a, b);
   return buf;
+}
+
+msgs::ForceGateOptions gate_options(const NmpcComponentConfig& c) {
+  msgs::ForceGateOptions o;
+  o.envelope = c.force_envelope;
+  o.reset_after_s = c.force_timeout_s;
+  return o;
 }
 
 const NmpcComponentConfig& checked(const NmpcComponentConfig& c) {
@@ -88,7 +96,8 @@ NmpcComponent::NmpcComponent(Bus& bus, const NmpcComponentConfig& config)
     : bus_(bus),
       config_(checked(config)),
       solver_(config_.nmpc),
-      dead_band_(config_.force_dead_band, config_.force_dead_band_hysteresis) {
+      dead_band_(config_.force_dead_band, config_.force_dead_band_hysteresis),
+      force_gate_(gate_options(config_)) {
   setpoint_pub_ = bus_.advertise<msg::TrajectorySetpoint>("trajectory_setpoint");
   prediction_pub_ = bus_.advertise<msg::NmpcPrediction>("nmpc_prediction");
   status_pub_ = bus_.advertise<msg::NmpcStatus>("nmpc_status");
@@ -113,14 +122,12 @@ void NmpcComponent::warn(const std::string& what) {
 // ---- inputs -------------------------------------------------------------------------
 
 void NmpcComponent::on_odometry(const msg::Odometry& m) {
-  const auto& q = m.orientation();
-  const bool q_finite = std::isfinite(q.w()) && std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z());
-  const Eigen::Quaterniond qe = msgs::to_eigen(q);
-  if (!finite(m.position()) || !finite(m.velocity()) || !q_finite || std::abs(qe.norm() - 1.0) > 0.1) {
+  if (const std::string bad = msgs::check_odometry(m); !bad.empty()) {
     ++counters_.rejected_odometry;
-    warn("rejected odometry: non-finite fields or a non-unit orientation quaternion");
+    warn("rejected odometry: " + bad);
     return;
   }
+  const Eigen::Quaterniond qe = msgs::to_eigen(m.orientation()).normalized();
   if (!usable_status(m.status())) {
     ++counters_.unusable_odometry;
     return;
@@ -140,18 +147,32 @@ void NmpcComponent::on_odometry(const msg::Odometry& m) {
 
 void NmpcComponent::on_force(const msg::ExternalForce& m) {
   if (!config_.use_force_estimate) return;
-  if (!finite(m.force())) {
-    ++counters_.rejected_forces;
-    warn("rejected external_force with a non-finite force");
-    return;
-  }
   if (!m.valid() || !usable_status(m.status())) {
     ++counters_.unusable_forces;
     return;
   }
-  Eigen::Vector3d f = dead_band_.apply(msgs::to_eigen(m.force()));
+  if (std::string bad = force_gate_.check(m); !bad.empty()) {
+    ++counters_.rejected_forces;
+    force_refused_ = "external_force refused: " + bad;
+    force_refused_at_ = bus_.now();
+    warn(force_refused_);
+    return;
+  }
+  force_refused_.clear();  // reported while estimates are being refused, not after
+  // The nominal force of the statistics when there are any, else the raw estimate.
+  const bool stats = m.nominal_valid();
+  const Eigen::Vector3d raw = msgs::to_eigen(stats ? m.nominal_force() : m.force());
+  Eigen::Vector3d f = dead_band_.apply(raw);
   for (int i = 0; i < 3; ++i) f[i] = std::clamp(f[i], -config_.force_bound, config_.force_bound);
   force_ = f;
+  // What the reachable set must cover: the residual around the nominal, plus the part of
+  // the nominal that the dead band and the clamp left out of the model.
+  if (config_.adaptive_disturbance_bound && stats) {
+    const Eigen::Vector3d w = msgs::to_eigen(m.residual_bound()) + (raw - f).cwiseAbs();
+    force_bound_ = w.cwiseMax(config_.disturbance_bound_min).cwiseMin(config_.disturbance_bound_max);
+  } else {
+    force_bound_ = Eigen::Vector3d::Constant(config_.nmpc.frs.disturbance_bound);
+  }
   have_force_ = true;
   force_received_ = bus_.now();
 }
@@ -182,48 +203,95 @@ void NmpcComponent::on_path(const msg::ReferencePath& m) {
     path->yaw.push_back(i == 0 ? s[i].yaw() : path->yaw.back() + wrap_angle(s[i].yaw() - path->yaw.back()));
   }
   path_ = std::move(path);
+  path_received_ = bus_.now();
   holding_ = false;
+  // The previous path's corridor stays as the fallback until this path has its own.
+  if (corridor_) fallback_ = std::move(corridor_);
+  corridor_failed_.clear();
+  if (pending_corridor_ && pending_corridor_->path_id == path_->id) adopt(std::move(pending_corridor_));
+  pending_corridor_.reset();
+}
+
+std::string NmpcComponent::holds_path(const CorridorData& c) const {
+  if (c.sample_polytope.size() != path_->t.size())
+    return std::to_string(c.sample_polytope.size()) + " sample polytopes for " + std::to_string(path_->t.size()) +
+           " samples";
+  for (size_t i = 0; i < path_->p.size(); ++i) {
+    const StagePolytope& poly = c.polytopes[c.sample_polytope[i]];
+    for (int j = 0; j < poly.count; ++j)
+      if (poly.halfspaces[j].normal.dot(path_->p[i]) > poly.halfspaces[j].offset + kHoldTolerance)
+        return "sample " + std::to_string(i) + " outside its polytope " + std::to_string(c.sample_polytope[i]);
+  }
+  return "";
+}
+
+void NmpcComponent::adopt(std::unique_ptr<CorridorData> c) {
+  if (const std::string bad = holds_path(*c); !bad.empty()) {
+    ++counters_.rejected_corridors;
+    corridor_failed_ = "corridor for path " + std::to_string(c->path_id) + " does not hold it: " + bad;
+    warn("rejected " + corridor_failed_);
+    if (corridor_) fallback_ = std::move(corridor_);
+    return;
+  }
+  if (corridor_) fallback_ = std::move(corridor_);
+  corridor_ = std::move(c);
+  corridor_failed_.clear();
 }
 
 void NmpcComponent::on_corridor(const msg::Corridor& m) {
-  auto c = std::make_unique<CorridorData>();
-  c->path_id = m.path_id();
-  c->revision = m.revision();
-  std::string problem;
-  c->polytopes.resize(m.polytopes().size());
-  for (size_t i = 0; problem.empty() && i < m.polytopes().size(); ++i) {
-    const auto& hs = m.polytopes()[i].halfspaces();
-    if (hs.size() > static_cast<size_t>(kMaxHalfspaces)) {
-      problem = "polytope " + std::to_string(i) + " has " + std::to_string(hs.size()) + " halfspaces (at most " +
-                std::to_string(kMaxHalfspaces) + ")";
-      break;
-    }
-    StagePolytope& out = c->polytopes[i];
-    out.count = static_cast<int>(hs.size());
-    for (size_t j = 0; j < hs.size(); ++j) {
-      const Eigen::Vector3d a = msgs::to_eigen(hs[j].normal());
-      if (!a.allFinite() || !std::isfinite(hs[j].offset()) || a.norm() < 1e-9) {
-        problem = "polytope " + std::to_string(i) + " has a non-finite or zero halfspace";
-        break;
-      }
-      out.halfspaces[j].normal = a;
-      out.halfspaces[j].offset = hs[j].offset();
-    }
+  // Only the current path's corridor is adopted; one for an earlier path is stale or
+  // stray, one for a later path waits for that path.
+  const bool current = path_ && m.path_id() == path_->id;
+  if (path_ && m.path_id() < path_->id) {
+    ++counters_.rejected_corridors;
+    warn("ignored corridor for path " + std::to_string(m.path_id()) + ": the current path is " +
+         std::to_string(path_->id));
+    return;
   }
-  for (uint32_t idx : m.sample_polytope())
-    if (problem.empty() && idx >= m.polytopes().size()) problem = "sample_polytope index out of range";
+  const std::string problem = msgs::check_corridor(m, kMaxHalfspaces);
   if (!problem.empty()) {
     ++counters_.rejected_corridors;
     warn("rejected corridor for path " + std::to_string(m.path_id()) + ": " + problem);
+    if (current) {
+      // The current path has no valid corridor any more (an empty one is a failed build,
+      // e.g. a new map blocks it): brake inside the last valid polytopes.
+      corridor_failed_ = "corridor for path " + std::to_string(m.path_id()) + " unusable: " + problem;
+      if (corridor_) fallback_ = std::move(corridor_);
+    }
     return;
   }
+  auto c = std::make_unique<CorridorData>();
+  c->path_id = m.path_id();
+  c->revision = m.revision();
+  c->polytopes.resize(m.polytopes().size());
+  for (size_t i = 0; i < m.polytopes().size(); ++i) {
+    const auto& hs = m.polytopes()[i].halfspaces();
+    StagePolytope& out = c->polytopes[i];
+    out.count = static_cast<int>(hs.size());
+    for (size_t j = 0; j < hs.size(); ++j) {
+      out.halfspaces[j].normal = msgs::to_eigen(hs[j].normal());
+      out.halfspaces[j].offset = hs[j].offset();
+    }
+  }
   c->sample_polytope.assign(m.sample_polytope().begin(), m.sample_polytope().end());
-  corridor_ = std::move(c);
+  if (current)
+    adopt(std::move(c));
+  else
+    pending_corridor_ = std::move(c);
 }
 
 Eigen::Vector3d NmpcComponent::nominal_force(TimeNs now) const {
   if (!have_force_ || now - force_received_ > from_sec(config_.force_timeout_s)) return Eigen::Vector3d::Zero();
   return force_;
+}
+
+Eigen::Vector3d NmpcComponent::disturbance_bound(TimeNs now) const {
+  if (!config_.use_force_estimate || !config_.adaptive_disturbance_bound)
+    return Eigen::Vector3d::Constant(config_.nmpc.frs.disturbance_bound);
+  // No usable estimate: the force is unknown, cover the most the bound allows.
+  if (!have_force_ || now - force_received_ > from_sec(config_.force_timeout_s))
+    return Eigen::Vector3d::Constant(config_.disturbance_bound_max);
+  return force_bound_;
 }
 
 // ---- control cycle ------------------------------------------------------------------
@@ -236,41 +304,79 @@ bool contains(const StagePolytope& poly, const Eigen::Vector3d& p) {
 }
 }  // namespace
 
-void NmpcComponent::build_reference(TimeNs t0) {
+int NmpcComponent::holding_polytope(const CorridorData& c, const Eigen::Vector3d& p, int preferred) {
+  if (preferred >= 0 && preferred < static_cast<int>(c.polytopes.size()) && contains(c.polytopes[preferred], p))
+    return preferred;
+  for (size_t j = 0; j < c.polytopes.size(); ++j)
+    if (contains(c.polytopes[j], p)) return static_cast<int>(j);
+  return -1;
+}
+
+void NmpcComponent::build_reference(TimeNs t0, const Eigen::Vector3d& p_meas, const Eigen::Vector3d& v_meas) {
   const TimeNs ts = from_sec(config_.nmpc.model.ts);
-  const CorridorData* corridor = nullptr;
-  if (path_ && corridor_ && corridor_->path_id == path_->id) {
-    if (corridor_->sample_polytope.size() == path_->t.size()) {
-      corridor = corridor_.get();
-    } else if (mismatch_warned_path_ != corridor_->path_id || mismatch_warned_revision_ != corridor_->revision) {
-      mismatch_warned_path_ = corridor_->path_id;
-      mismatch_warned_revision_ = corridor_->revision;
-      ++counters_.mismatched_corridors;
-      warn("corridor for path " + std::to_string(path_->id) + " has " +
-           std::to_string(corridor_->sample_polytope.size()) + " sample polytopes for " +
-           std::to_string(path_->t.size()) + " samples: not used");
-    }
+  const TimeNs now = bus_.now();
+  // Constraints, in order of preference: the current path's corridor; the last valid
+  // polytopes that hold the vehicle (an earlier corridor); none (only at rest, or braking
+  // when nothing valid holds the vehicle any more).
+  const CorridorData* corridor = path_ && corridor_ && corridor_->path_id == path_->id ? corridor_.get() : nullptr;
+  const CorridorData* fallback = nullptr;
+  int fallback_start = -1;
+  if (!corridor && fallback_) {
+    fallback_start = holding_polytope(*fallback_, p_meas, fallback_polytope_);
+    if (fallback_start >= 0) fallback = fallback_.get();
   }
+  source_ = corridor ? msg::CONSTRAINT_CORRIDOR : fallback ? msg::CONSTRAINT_PREVIOUS_CORRIDOR : msg::CONSTRAINT_NONE;
+  if (fallback) ++counters_.corridor_fallbacks;
+
+  // Brake to a hold when the path has no valid corridor and waiting is not safe.
+  std::string brake_reason;
+  if (path_ && !corridor) {
+    if (!corridor_failed_.empty())
+      brake_reason = corridor_failed_;
+    else if (!fallback)
+      brake_reason = "no corridor for path " + std::to_string(path_->id) + " yet and no earlier polytope holds the vehicle";
+    else if (now - path_received_ > from_sec(config_.corridor_wait_s))
+      brake_reason = fmt("no corridor for path %.0f within %.2f s", path_->id, config_.corridor_wait_s);
+  }
+  if (!brake_reason.empty() && !braking_) {
+    braking_ = true;
+    ++counters_.brake_events;
+    // Hold where a 2 m/s^2 stop ends, when the holding polytope allows it.
+    const double speed = v_meas.norm();
+    brake_position_ = p_meas + v_meas * (speed / (2.0 * 2.0));
+    if (fallback && !contains(fallback->polytopes[fallback_start], brake_position_)) brake_position_ = p_meas;
+    if (!fallback) brake_position_ = p_meas;
+    brake_yaw_ = wrap_angle(odometry_[kYaw]);
+    spdlog::warn("nmpc: braking to a hold at ({:.2f}, {:.2f}, {:.2f}): {}", brake_position_.x(), brake_position_.y(),
+                 brake_position_.z(), brake_reason);
+  } else if (brake_reason.empty() && braking_) {
+    braking_ = false;
+    spdlog::info("nmpc: corridor for path {} adopted, tracking again", path_ ? path_->id : 0);
+  }
+  brake_reason_ = brake_reason;
+
+  int fallback_idx = fallback_start;
   for (int k = 0; k <= kN; ++k) {
     const TimeNs tk = t0 + k * ts;
     stage_polytope_[k] = 0;
     problem_.corridor[k].count = 0;
-    if (!path_) {
-      problem_.reference[k].position = hold_position_;
+    if (!path_ || braking_) {
+      problem_.reference[k].position = braking_ ? brake_position_ : hold_position_;
       problem_.reference[k].velocity.setZero();
-      problem_.reference[k].yaw = hold_yaw_;
-      continue;
+      problem_.reference[k].yaw = braking_ ? brake_yaw_ : hold_yaw_;
+    } else {
+      problem_.reference[k] = path_->at(tk);
     }
-    problem_.reference[k] = path_->at(tk);
-    if (corridor) {
+    Eigen::Vector3d p_hat;
+    const bool have_hat = prediction_position(tk, &p_hat);
+    if (corridor && !braking_) {
       uint32_t idx = corridor->sample_polytope[path_->nearest(tk)];
       // A vehicle lagging its reference: when the stage's predicted position (the last
       // solution) is outside the polytope of its reference sample but inside an earlier
       // one, the stage takes the latest such polytope (never one before the previous
       // stage's). Constraining it into a polytope ahead would yank it across the
       // corridor's faces instead of along the path.
-      Eigen::Vector3d p_hat;
-      if (prediction_position(tk, &p_hat) && !contains(corridor->polytopes[idx], p_hat)) {
+      if (have_hat && !contains(corridor->polytopes[idx], p_hat)) {
         const uint32_t lowest = k > 0 ? stage_polytope_[k - 1] : 0;
         for (uint32_t j = idx; j-- > lowest;)
           if (contains(corridor->polytopes[j], p_hat)) {
@@ -281,9 +387,19 @@ void NmpcComponent::build_reference(TimeNs t0) {
       if (k > 0) idx = std::max(idx, stage_polytope_[k - 1]);
       stage_polytope_[k] = idx;
       problem_.corridor[k] = corridor->polytopes[idx];
+    } else if (fallback) {
+      // The earlier polytopes: each stage in one that holds its predicted position,
+      // starting from the one holding the vehicle (consecutive polytopes overlap).
+      if (k > 0 && have_hat) {
+        const int j = holding_polytope(*fallback, p_hat, fallback_idx);
+        if (j >= 0) fallback_idx = j;
+      }
+      stage_polytope_[k] = static_cast<uint32_t>(fallback_idx);
+      problem_.corridor[k] = fallback->polytopes[static_cast<size_t>(fallback_idx)];
     }
   }
-  problem_.path_end_in_horizon = !path_ || (path_->reaches_goal && path_->t.back() <= t0 + kN * ts);
+  fallback_polytope_ = fallback_start;
+  problem_.path_end_in_horizon = !path_ || braking_ || (path_->reaches_goal && path_->t.back() <= t0 + kN * ts);
 }
 
 bool NmpcComponent::prediction_position(TimeNs t, Eigen::Vector3d* p) const {
@@ -335,7 +451,8 @@ void NmpcComponent::on_cycle() {
   }
   problem_.last_input = fresh_warm_start && have_prediction_ ? prediction_.u[0] : Input::Zero();
   problem_.nominal_force = nominal_force(now);
-  build_reference(t0);
+  problem_.disturbance_bound = disturbance_bound(now);
+  build_reference(t0, p_meas, odometry_.segment<3>(kVel));
 
   summary_ = solver_.solve_rti(problem_, &prediction_);
   last_solve_ = now;
@@ -364,6 +481,15 @@ void NmpcComponent::on_cycle() {
   } else if (!summary_.usable) {
     health = msg::NMPC_DEGRADED;
     reason = fmt("corridor violation %.3f m > %.3f m", summary_.max_violation, config_.nmpc.usable_violation);
+  } else if (braking_) {
+    health = msg::NMPC_DEGRADED;
+    reason = "braking to a hold: " + brake_reason_;
+  } else if (path_ && source_ != msg::CONSTRAINT_CORRIDOR) {
+    health = msg::NMPC_DEGRADED;
+    reason = "waiting for the corridor of path " + std::to_string(path_->id) + ": inside the previous polytopes";
+  } else if (!force_refused_.empty() && now - force_refused_at_ <= from_sec(config_.force_timeout_s)) {
+    health = msg::NMPC_DEGRADED;
+    reason = force_refused_;
   } else if (summary_.total_ms > config_.cycle_budget_ms) {
     health = msg::NMPC_DEGRADED;
     reason = fmt("cycle took %.1f ms > %.1f ms budget", summary_.total_ms, config_.cycle_budget_ms);
@@ -438,6 +564,12 @@ void NmpcComponent::publish_status(TimeNs t0, msg::NmpcHealth health, const std:
   m.consecutive_failures(static_cast<uint32_t>(consecutive_failures_));
   m.replan_request(replan);
   m.reason(reason);
+  m.constraint_source(source_);
+  m.disturbance_bound(msgs::to_msg(Eigen::Vector3d(problem_.disturbance_bound.cwiseMax(0.0))));
+  m.corridor_fallbacks(static_cast<uint32_t>(counters_.corridor_fallbacks));
+  m.brake_events(static_cast<uint32_t>(counters_.brake_events));
+  m.rejected_corridors(static_cast<uint32_t>(counters_.rejected_corridors));
+  m.refused_forces(static_cast<uint32_t>(counters_.rejected_forces));
   status_pub_.publish(m);
 }
 

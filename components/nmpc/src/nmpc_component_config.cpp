@@ -34,6 +34,17 @@ std::string NmpcComponentConfig::validate() const {
     return c + "force_bound = " + num(force_bound) + ": must be in (0, 15] m/s^2";
   if (!in(force_timeout_s, 0.05, 10.0))
     return c + "force_timeout_s = " + num(force_timeout_s) + ": must be in [0.05, 10] s";
+  const double max_envelope = (nmpc.max_thrust_g - 1.0) * 9.81;
+  if (!in_open_lo(force_envelope, 0.0, max_envelope + 1e-9))
+    return c + "force_envelope = " + num(force_envelope) + ": must be in (0, (bounds.max_thrust_g - 1) g = " +
+           num(max_envelope) + "] m/s^2";
+  if (!in_open_lo(disturbance_bound_max, 0.0, 5.0))
+    return c + "disturbance_bound_max = " + num(disturbance_bound_max) + ": must be in (0, 5] m/s^2";
+  if (!in(disturbance_bound_min, 0.0, disturbance_bound_max))
+    return c + "disturbance_bound_min = " + num(disturbance_bound_min) + ": must be in [0, disturbance_bound_max = " +
+           num(disturbance_bound_max) + "] m/s^2";
+  if (!in(corridor_wait_s, 0.0, 5.0))
+    return c + "corridor_wait_s = " + num(corridor_wait_s) + ": must be in [0, 5] s";
   if (!in_open_lo(replan_reference_distance, 0.0, 100.0))
     return c + "replan_reference_distance = " + num(replan_reference_distance) + ": must be in (0, 100] m";
   if (max_consecutive_failures < 0 || max_consecutive_failures > 100)
@@ -61,6 +72,11 @@ NmpcComponentConfig NmpcComponentConfig::load(const ConfigNode& root) {
     return v > 0.0 && v <= 15.0 ? "" : "a value in (0, 15]";
   });
   c.force_timeout_s = n.get<double>("force_timeout_s", c.force_timeout_s, in_range(0.05, 10.0));
+  c.force_envelope = n.get<double>("force_envelope", c.force_envelope, in_range(1e-6, 100.0));
+  c.adaptive_disturbance_bound = n.get<bool>("adaptive_disturbance_bound", c.adaptive_disturbance_bound);
+  c.disturbance_bound_min = n.get<double>("disturbance_bound_min", c.disturbance_bound_min, in_range(0.0, 5.0));
+  c.disturbance_bound_max = n.get<double>("disturbance_bound_max", c.disturbance_bound_max, in_range(1e-6, 5.0));
+  c.corridor_wait_s = n.get<double>("corridor_wait_s", c.corridor_wait_s, in_range(0.0, 5.0));
   auto dist = [](const double& v) -> std::string { return v > 0.0 && v <= 100.0 ? "" : "a value in (0, 100]"; };
   c.replan_reference_distance = n.get<double>("replan_reference_distance", c.replan_reference_distance, dist);
   c.max_consecutive_failures = n.get<int>("max_consecutive_failures", c.max_consecutive_failures, in_range(0, 100));

@@ -66,6 +66,7 @@ const CostWeights& NmpcSolver::weights(const NmpcProblem& p) const {
 
 bool NmpcSolver::valid(const NmpcProblem& p) const {
   if (!p.x0.allFinite() || !p.last_input.allFinite() || !p.nominal_force.allFinite()) return false;
+  if (!p.disturbance_bound.allFinite()) return false;
   for (int k = 0; k <= kN; ++k) {
     const ReferenceStage& r = p.reference[k];
     if (!r.position.allFinite() || !r.velocity.allFinite() || !std::isfinite(r.yaw)) return false;
@@ -301,6 +302,12 @@ void as_dual_point(const NmpcQpSolution& sol, NmpcQpSolution* dual) {
 }
 }  // namespace
 
+namespace {
+Eigen::Vector3d disturbance_bound(const NmpcProblem& p, double configured) {
+  return p.disturbance_bound.minCoeff() < 0 ? Eigen::Vector3d::Constant(configured) : p.disturbance_bound;
+}
+}  // namespace
+
 NmpcSummary NmpcSolver::solve_rti(const NmpcProblem& p, NmpcPrediction* prediction) {
   const auto t0 = Clock::now();
   NmpcSummary s;
@@ -315,7 +322,7 @@ NmpcSummary NmpcSolver::solve_rti(const NmpcProblem& p, NmpcPrediction* predicti
   linearize(p);
   const double lin_ms = ms_since(t_lin);
   const auto t_frs = Clock::now();
-  frs_.compute(w_->x, w_->u, w_->a, w_->b, &w_->ell);
+  frs_.compute(w_->x, w_->u, w_->a, w_->b, disturbance_bound(p, config_.frs.disturbance_bound), &w_->ell);
   tighten(p);
   s.frs_ms = ms_since(t_frs);
   const auto t_rti = Clock::now();
@@ -359,7 +366,7 @@ NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* pr
   warm_start(p);
   linearize(p);
   const auto t_frs = Clock::now();
-  frs_.compute(w_->x, w_->u, w_->a, w_->b, &w_->ell);
+  frs_.compute(w_->x, w_->u, w_->a, w_->b, disturbance_bound(p, config_.frs.disturbance_bound), &w_->ell);
   tighten(p);
   s.frs_ms = ms_since(t_frs);
   // Inexact SQP: the first QP (from the shifted warm start, far from the solution) is

@@ -139,9 +139,7 @@ void load_forces(const ConfigNode& root, Scenario* s) {
   s->forces.payload.force = p.get<Eigen::Vector3d>("force", s->forces.payload.force);
 }
 
-void load_vehicle(const ConfigNode& root, Scenario* s) {
-  const ConfigNode v = root.child("vehicle");
-  VehicleParams& p = s->vehicle;
+void load_vehicle_params(const ConfigNode& v, const Scenario* s, VehicleParams& p) {
   p.mass_kg = v.get<double>("mass_kg", p.mass_kg, positive());
   p.arm_length_m = v.get<double>("arm_length_m", p.arm_length_m, positive());
   p.inertia_kgm2 = v.get<Eigen::Vector3d>("inertia_kgm2", p.inertia_kgm2, positive_vec());
@@ -162,6 +160,12 @@ void load_vehicle(const ConfigNode& root, Scenario* s) {
     v.fail("rotor_speed_max", "the rotors' maximum thrust " + std::to_string(max_thrust) +
                                   " N is below 1.2 x the weight with payload (" +
                                   std::to_string(weight) + " N)");
+}
+
+void load_vehicle(const ConfigNode& root, Scenario* s) {
+  load_vehicle_params(root.child("vehicle"), s, s->vehicle);
+  s->model = s->vehicle;
+  load_vehicle_params(root.child("vehicle_model"), s, s->model);
 }
 
 void load_autopilot(const ConfigNode& root, Scenario* s) {

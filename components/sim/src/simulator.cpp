@@ -84,7 +84,7 @@ Simulator::Simulator(const Scenario& scenario)
       world_(scenario.world),
       field_(scenario.forces, derive_seed(scenario.seed, kFieldStream), physics_step_ns(scenario)),
       quad_(scenario.vehicle, scenario.forces.payload.mass_kg),
-      autopilot_(scenario.autopilot, scenario.vehicle, scenario.start_position, scenario.start_yaw),
+      autopilot_(scenario.autopilot, scenario.model, scenario.start_position, scenario.start_yaw),
       imu_(scenario.sensors.imu, derive_seed(scenario.seed, kImuStream)),
       rotor_sensor_(scenario.sensors.rotor_speeds, derive_seed(scenario.seed, kRotorStream)),
       pose_sensor_(scenario.sensors.pose, derive_seed(scenario.seed, kPoseStream)),

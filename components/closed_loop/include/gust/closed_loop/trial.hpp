@@ -78,6 +78,15 @@ struct TrialResult {
   double control_cost = 0.0;       // integral |a_cmd|^2 dt, m^2/s^3 (sim)
   double min_clearance_m = 0.0;    // body ellipsoid to obstacles, whole run (sim)
   int replans = 0;                 // planner_status transitions into REPLAN
+  // Never unconstrained (nmpc_status): cycles flown inside an earlier corridor's polytopes,
+  // brakes to a hold for want of a valid corridor, cycles with no constraint at all while
+  // following a path (0 is the rule), refused corridors and forces, failed solves.
+  int corridor_fallbacks = 0;
+  int brake_events = 0;
+  int unconstrained_cycles = 0;
+  int rejected_corridors = 0;
+  int refused_forces = 0;
+  int nmpc_failures = 0;
   std::vector<double> nmpc_ms;     // nmpc_status.cycle_ms of every solve
   double sim_time_s = 0.0;
   double wall_s = 0.0;

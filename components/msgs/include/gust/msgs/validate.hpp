@@ -62,7 +62,7 @@ std::string check_corridor_holds_path(const msg::Corridor& c, const msg::Referen
 // gust front) and is accepted; a single wild sample is not. Time is data: stamps only.
 struct ForceGateOptions {
   double envelope = 9.81;    // m/s^2, |F|_inf bound (envelope_from_thrust)
-  double jump_floor = 2.0;   // m/s^2, jumps below this are never refused
+  double jump_floor = 3.0;   // m/s^2, jumps below this are never refused (turbulence, gusts)
   double jump_sigmas = 6.0;  // jumps beyond this many combined sigmas are refused
   int confirm_count = 3;     // consecutive consistent estimates that confirm a step
   double reset_after_s = 1.0;  // s without an accepted estimate: the next one starts afresh

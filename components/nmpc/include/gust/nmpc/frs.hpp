@@ -77,6 +77,11 @@ class FrsPropagator {
   void compute(const std::array<State, kN + 1>& x, const std::array<Input, kN + 1>& u,
                const std::array<MatA, kN>& a, const std::array<MatB, kN>& b,
                SafeEllipsoids* out) const;
+  // The same with a per-axis disturbance bound w_m,i (m/s^2, world axes, >= 0) instead of
+  // options().disturbance_bound: the box |w_i| <= w_m,i (the estimator's residual bound).
+  void compute(const std::array<State, kN + 1>& x, const std::array<Input, kN + 1>& u,
+               const std::array<MatA, kN>& a, const std::array<MatB, kN>& b,
+               const Eigen::Vector3d& disturbance_bound, SafeEllipsoids* out) const;
 
   const FrsOptions& options() const { return options_; }
 

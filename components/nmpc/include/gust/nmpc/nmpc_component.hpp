@@ -9,19 +9,37 @@
 //     prediction (nmpc_component_config.hpp says why). Its stamp (clamped to [now - odometry_timeout_s, now]) is
 //     the time of stage 0. Non-finite fields or a quaternion far from unit norm: dropped.
 //   external_force (msg::ExternalForce, command): valid estimates with status OK /
-//     DEGRADED give the nominal force b_ext: per-axis dead band with hysteresis
-//     (`force_dead_band`, `force_dead_band_hysteresis`: gust/core/dead_band.hpp), clamp
-//     to +-`force_bound`; older than `force_timeout_s` -> 0.
+//     DEGRADED that pass gust::msgs::ForceGate (finite, inside +-`force_envelope`, no jump
+//     beyond their own uncertainty unless it persists: a real step) give the nominal force
+//     b_ext: `nominal_force` of the estimator's statistics when nominal_valid (else the raw
+//     `force`), per-axis dead band with hysteresis (`force_dead_band`,
+//     `force_dead_band_hysteresis`: gust/core/dead_band.hpp), clamp to +-`force_bound`;
+//     older than `force_timeout_s` -> 0. Refused estimates: counted, DEGRADED with the
+//     reason until an estimate is accepted again (at most force_timeout_s). The FRS disturbance bound per axis
+//     (`adaptive_disturbance_bound`): residual_bound + |nominal - b_ext| clamped to
+//     [`disturbance_bound_min`, `disturbance_bound_max`]; the maximum while no usable
+//     estimate is fresh; frs.disturbance_bound when not adaptive or without statistics.
 //   reference_path (msg::ReferencePath, latched): stage k takes the path at
 //     t_k = t0 + k ts (linear between samples; yaw unwrapped; after the end: the end
 //     position at rest). path_end_in_horizon when the end is before t_N and the path
 //     reaches the goal. Samples must be finite with strictly increasing t_ns.
-//   corridor (msg::Corridor, latched): used only while corridor.path_id is the current
-//     path's and sample_polytope has one entry per path sample; stage k takes the polytope
-//     of the path sample nearest in time to t_k, or, when the last prediction puts stage k
-//     outside it (a lagging vehicle), the latest earlier polytope holding that predicted
-//     position (never one before stage k-1's). <= 32 halfspaces per polytope, finite,
-//     non-zero normals, indices in range; otherwise dropped.
+//   corridor (msg::Corridor, latched): adopted only for the current path and only when
+//     valid (gust::msgs::check_corridor: >= 1 polytope of 4..32 finite unit-normal
+//     halfspaces, indices in range) and holding every path sample in its polytope (2 cm).
+//     One for an earlier path_id is ignored (stale / stray), one for a later path waits for
+//     it; all refusals counted. Stage k takes the polytope of the path sample nearest in
+//     time to t_k, or, when the last prediction puts stage k outside it (a lagging
+//     vehicle), the latest earlier polytope holding that predicted position (never one
+//     before stage k-1's).
+//   Never unconstrained while moving: until the current path has a valid corridor, the
+//     stages are constrained by the last valid corridor's polytopes holding the vehicle
+//     (and each stage's predicted position), constraint_source PREVIOUS_CORRIDOR, DEGRADED.
+//     When the path's corridor failed or was refused, when none arrives within
+//     `corridor_wait_s`, or when no earlier polytope holds the vehicle, the NMPC brakes to
+//     a hold (the 2 m/s^2 stopping point when the holding polytope contains it, else the
+//     position) inside those polytopes, or unconstrained only when none holds the vehicle
+//     (constraint_source NONE); DEGRADED "braking to a hold: why", brake_events +1. A valid
+//     corridor for the path resumes tracking.
 //   Without a reference path the vehicle holds the odometry position (and yaw) latched
 //   when holding began, with no corridor constraints (health IDLE): no map is known here
 //   that a box around the vehicle could respect, and the input/state bounds still hold.
@@ -45,7 +63,9 @@
 //     DEGRADED = not usable (corridor violation > solver.usable_violation) or slower than
 //     `cycle_budget_ms`, FAILED = solver failure or no fresh odometry), path_id, solve /
 //     cycle ms, iterations, KKT residual, max violation, tracking error |reference(t0) -
-//     measured position|, consecutive failures, replan_request with the reason.
+//     measured position|, consecutive failures, replan_request with the reason, the
+//     constraint source, the FRS bound used, and the fallback / brake / rejected-corridor /
+//     refused-force counters.
 // Rates: one control cycle every 1 / `control_rate_hz` (= 1 / model.ts, 20 Hz); setpoints at
 //   `setpoint_rate_hz`.
 // Time budget: the cycle is one solve_rti (FRS ellipsoids + one QP; about 1 ms on a
@@ -64,6 +84,7 @@
 #include "gust/core/dead_band.hpp"
 #include "gust/core/log.hpp"
 #include "gust/msgs/messages.hpp"
+#include "gust/msgs/validate.hpp"
 #include "gust/nmpc/nmpc_component_config.hpp"
 #include "gust/nmpc/nmpc_solver.hpp"
 
@@ -72,11 +93,12 @@ namespace gust::nmpc {
 struct NmpcCounters {
   uint64_t rejected_odometry = 0;   // non-finite fields, quaternion not unit
   uint64_t unusable_odometry = 0;   // status INITIALIZING / INVALID
-  uint64_t rejected_forces = 0;     // non-finite force
+  uint64_t rejected_forces = 0;     // msgs::ForceGate: non-finite, outside force_envelope, jumps
   uint64_t unusable_forces = 0;     // valid = false or status not OK / DEGRADED
   uint64_t rejected_paths = 0;      // no samples, dt <= 0, non-increasing stamps, non-finite
-  uint64_t rejected_corridors = 0;  // > 32 halfspaces, non-finite, zero normal, bad index
-  uint64_t mismatched_corridors = 0;  // path_id matches but sample count differs (once each)
+  uint64_t rejected_corridors = 0;  // invalid (msgs::check_corridor), stale path_id, not holding the path
+  uint64_t corridor_fallbacks = 0;  // cycles constrained by an earlier corridor's polytopes
+  uint64_t brake_events = 0;        // brakes to a hold for want of a valid corridor
   uint64_t solves = 0;
   uint64_t failed_solves = 0;       // QP failed or invalid problem
   uint64_t skipped_cycles = 0;      // no fresh odometry
@@ -112,9 +134,18 @@ class NmpcComponent {
   void on_setpoint_tick();
 
   Eigen::Vector3d nominal_force(TimeNs now) const;
+  Eigen::Vector3d disturbance_bound(TimeNs now) const;
   // Fills reference, corridor and path_end_in_horizon of problem_ for stage times t0 + k ts;
-  // the polytope index per stage into stage_polytope_ (0 when unconstrained).
-  void build_reference(TimeNs t0);
+  // the polytope index per stage into stage_polytope_ (0 when unconstrained); decides the
+  // constraint source and whether to brake.
+  void build_reference(TimeNs t0, const Eigen::Vector3d& p_meas, const Eigen::Vector3d& v_meas);
+  // "" when every path sample lies in its polytope (kHoldTolerance), else why not.
+  std::string holds_path(const CorridorData& c) const;
+  // Makes c the current path's corridor when it holds the path (else it is refused and the
+  // path has no valid corridor).
+  void adopt(std::unique_ptr<CorridorData> c);
+  // A polytope of c holding p (preferred first), or -1.
+  static int holding_polytope(const CorridorData& c, const Eigen::Vector3d& p, int preferred = -1);
   // Position of the stored prediction at t (false when there is none).
   bool prediction_position(TimeNs t, Eigen::Vector3d* p) const;
   // The stored prediction tau seconds after its stage 0 (clamped to the horizon) and the
@@ -143,8 +174,22 @@ class NmpcComponent {
   ForceDeadBand dead_band_;
   Eigen::Vector3d force_ = Eigen::Vector3d::Zero();  // after dead band and bound
   std::unique_ptr<Path> path_;
-  std::unique_ptr<CorridorData> corridor_;
-  uint32_t mismatch_warned_path_ = 0, mismatch_warned_revision_ = 0;
+  TimeNs path_received_ = 0;
+  std::unique_ptr<CorridorData> corridor_;          // the current path's, valid, holds the path
+  std::unique_ptr<CorridorData> fallback_;          // the last valid corridor of an earlier path / revision
+  std::unique_ptr<CorridorData> pending_corridor_;  // valid, for a path not received yet
+  std::string corridor_failed_;                     // the current path's corridor was refused / failed: why
+  int fallback_polytope_ = -1;                      // fallback polytope that held the vehicle last cycle
+  msg::NmpcConstraintSource source_ = msg::CONSTRAINT_NONE;
+  bool braking_ = false;
+  std::string brake_reason_;
+  Eigen::Vector3d brake_position_ = Eigen::Vector3d::Zero();
+  double brake_yaw_ = 0.0;
+  msgs::ForceGate force_gate_;
+  Eigen::Vector3d force_bound_ = Eigen::Vector3d::Zero();  // adaptive FRS bound of the last estimate
+  std::string force_refused_;
+  TimeNs force_refused_at_ = 0;
+  static constexpr double kHoldTolerance = 0.02;  // m, a path sample this far outside its polytope is held
 
   // Hold point (no reference path), latched when holding begins.
   bool holding_ = false;

@@ -32,6 +32,28 @@ struct NmpcComponentConfig {
   double force_dead_band_hysteresis = 0.25;
   double force_bound = 5.0;       // `force_bound`, m/s^2, in (0, 15]
   double force_timeout_s = 1.0;   // `force_timeout_s`, in [0.05, 10]
+  // Plausibility of external_force (gust::msgs::ForceGate): an estimate beyond this
+  // per-axis envelope is a fault, not wind (the thrust cannot counter it: at most
+  // (bounds.max_thrust_g - 1) g), and one that jumps beyond its own uncertainty is refused
+  // unless the new level persists (a real step). Refused estimates are counted, reported
+  // in nmpc_status (DEGRADED) and never flown against. `force_envelope`, m/s^2, in
+  // (0, (max_thrust_g - 1) g].
+  double force_envelope = 9.81;
+  // The FRS disturbance bound per axis. true: the estimator's residual_bound (when
+  // nominal_valid) plus the part of the nominal force the dead band removed, clamped to
+  // [disturbance_bound_min, disturbance_bound_max]: it grows in turbulence and shrinks in
+  // steady wind; without a usable estimate within force_timeout_s it is
+  // disturbance_bound_max (the force is unknown). false, or estimates without statistics:
+  // the constant frs.disturbance_bound. `adaptive_disturbance_bound`.
+  bool adaptive_disturbance_bound = true;
+  double disturbance_bound_min = 0.3;  // `disturbance_bound_min`, m/s^2, in [0, disturbance_bound_max]
+  double disturbance_bound_max = 1.5;  // `disturbance_bound_max`, m/s^2, in (0, 5]
+  // Never unconstrained: a new path is flown with the previous corridor's polytopes that
+  // hold the vehicle until its own corridor arrives; after this long without it (or at
+  // once when its corridor failed, or no previous polytope holds the vehicle) the NMPC
+  // brakes to a hold inside those polytopes and reports DEGRADED. `corridor_wait_s`, in
+  // [0, 5].
+  double corridor_wait_s = 0.3;
   // Replan request (REFERENCE.md §Replanning): a prediction stage farther than this from
   // its reference sample, more than max_consecutive_failures failed solves in a row, or
   // odometry farther than replan_odometry_distance from the previous prediction at now.

@@ -54,6 +54,9 @@ struct NmpcProblem {
   State x0 = State::Zero();
   Input last_input = Input::Zero();  // u_{-1}; thrust 0 means "hover thrust"
   Eigen::Vector3d nominal_force = Eigen::Vector3d::Zero();
+  // m/s^2 per world axis, >= 0: the FRS disturbance box |w_i| <= bound_i of this solve;
+  // negative on any axis: frs.disturbance_bound on every axis (the configured constant).
+  Eigen::Vector3d disturbance_bound = Eigen::Vector3d::Constant(-1.0);
   std::array<ReferenceStage, kN + 1> reference;
   std::array<StagePolytope, kN + 1> corridor;
   bool path_end_in_horizon = false;  // near the goal: near_goal weights + terminal velocity

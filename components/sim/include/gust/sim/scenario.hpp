@@ -6,7 +6,8 @@
 //   name (required), seed, time_limit_s, goal_tolerance_m,
 //   world {min, max, ground}, obstacles [{type: box|cylinder|wall, ...}], forest {...},
 //   forces {zones [...], wind {force, gust}, payload {mass_kg, force}},
-//   start {position, yaw_deg}, goals [{position}], vehicle {...}, autopilot {...},
+//   start {position, yaw_deg}, goals [{position}], vehicle {...}, vehicle_model {...},
+//   autopilot {...},
 //   sensors {imu, rotor_speeds, pose, depth, ground_truth}, physics {rate_hz},
 //   reference {type: ellipse, center, semi_axes, speed, ramp_s, laps, start_s}.
 // The field names of the structs below are the keys; config/scenarios/*.yaml show them all.
@@ -85,7 +86,13 @@ struct Scenario {
   double start_yaw = 0.0;                         // rad (file: start.yaw_deg)
   std::vector<Eigen::Vector3d> goals;             // m, world, visited in order
 
-  VehicleParams vehicle;
+  VehicleParams vehicle;  // the vehicle that flies (physics)
+  // What the autonomy stack and the autopilot believe of it (section `vehicle_model`: the
+  // same keys as `vehicle`, each defaulting to the vehicle's value). A vehicle that differs
+  // from its model (thrust coefficient, rotor drag, mass) is flown by an autopilot mixing
+  // with the model and an estimator configured with it; motor time constants and sensor
+  // latency / noise differ through `vehicle` and `sensors` alone.
+  VehicleParams model;
   AutopilotParams autopilot;
   SensorParams sensors;
   PhysicsParams physics;
