@@ -5,6 +5,7 @@ reuse_margin: 0.1         # m, a path sample stays on a polytope while this far 
 chord_tolerance: 0.05     # m, path samples inside a seed may leave its chord by this much
 max_polytopes: 200        # per corridor
 grid_cell: 0.5            # m, bucket size of the obstacle point grid
+require_map: true         # no corridor before the first occupancy_map (never from the boxes alone)
 polytope:
   box_half_extent: [2.0, 2.0, 1.0]  # m, local box around the seed (points cropped to it)
   inflation_radius: 0.3   # m, vehicle radius: obstacles keep this distance from every polytope

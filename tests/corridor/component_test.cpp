@@ -124,7 +124,9 @@ struct Fixture {
   Publisher<msg::OccupancyMap> map_pub;
   std::vector<msg::Corridor> corridors;
 
-  Fixture() {
+  // require_map false: most tests hand a path before (or without) a map.
+  explicit Fixture(bool require_map = false) {
+    config.require_map = require_map;
     component = std::make_unique<CorridorComponent>(bus, config);
     path_pub = bus.advertise<msg::ReferencePath>("reference_path");
     map_pub = bus.advertise<msg::OccupancyMap>("occupancy_map");
@@ -302,6 +304,19 @@ TEST(CorridorComponent, BadMessagesAreDroppedAndCounted) {
   ASSERT_EQ(f.corridors.size(), 2u);
   expect_valid_corridor(f.corridors.back(), next, occupied_centres(good_map),
                         f.config.corridor.polytope.inflation_radius);
+}
+
+TEST(CorridorComponent, APathBeforeTheFirstMapWaitsForIt) {
+  Fixture f(/*require_map=*/true);
+  EXPECT_TRUE(CorridorComponentConfig{}.require_map);
+  const msg::ReferencePath path = straight_path(2);
+  f.publish(path);
+  EXPECT_TRUE(f.corridors.empty()) << "no corridor from the local boxes alone";
+  const msg::OccupancyMap map = make_map(forest(), 1);
+  f.publish(map);
+  ASSERT_EQ(f.corridors.size(), 1u);
+  EXPECT_EQ(f.corridors.back().revision(), 0u);
+  expect_valid_corridor(f.corridors.back(), path, occupied_centres(map), f.config.corridor.polytope.inflation_radius);
 }
 
 TEST(CorridorComponent, WithoutAMapBuildsFromThePathThenRebuildsWhenObstaclesArrive) {

@@ -2,6 +2,7 @@
 // reference_path from gust_topic pub turned into a corridor that gust_topic echo receives.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 
 #include "../common/child_process.hpp"
@@ -17,7 +18,8 @@ TEST(GustCorridor, BadConfigExitsTwoNamingTheKey) {
   EXPECT_NE(corridor.output().find("unknown key"), std::string::npos) << corridor.output();
 }
 
-// A 2 m straight path at z = 1: no map yet, so the corridor comes from the local boxes.
+// A 2 m straight path at z = 1: no map (require_map false), so the corridor comes from the
+// local boxes.
 std::string path_yaml() {
   std::string s = "{path_id: 7, goal_id: 1, dt: 0.1, samples: [";
   for (int i = 0; i <= 20; ++i) {
@@ -29,8 +31,14 @@ std::string path_yaml() {
 }
 
 TEST(GustCorridor, PublishesACorridorForAPathFromAnotherProcess) {
-  ChildProcess corridor({GUST_CORRIDOR, "--domain", "66", "--config", GUST_SOURCE_DIR "/config/corridor.yaml"},
-                        "corridor_dds.log");
+  const std::string config = ::testing::TempDir() + "corridor_no_map.yaml";
+  {
+    std::ifstream in(GUST_SOURCE_DIR "/config/corridor.yaml");
+    std::ofstream out(config);
+    for (std::string line; std::getline(in, line);)
+      out << (line.rfind("require_map:", 0) == 0 ? "require_map: false" : line) << "\n";
+  }
+  ChildProcess corridor({GUST_CORRIDOR, "--domain", "66", "--config", config}, "corridor_dds.log");
   ChildProcess echo({GUST_TOPIC, "--domain", "66", "echo", "corridor", "--count", "1", "--max-items", "40",
                      "--timeout", "40"},
                     "corridor_echo.log");

@@ -27,6 +27,7 @@ TEST(CorridorOptions, DefaultsAreValidAndMatchTheShippedFile) {
   EXPECT_EQ(CorridorOptions{}.validate(), "");
   auto root = ConfigNode::load_file(std::string(GUST_SOURCE_DIR) + "/config/corridor.yaml");
   const CorridorOptions o = CorridorOptions::load(root);
+  EXPECT_TRUE(root.get<bool>("require_map", false));  // CorridorComponentConfig's key
   root.finish();
   const CorridorOptions d;
   EXPECT_EQ(o.polytope.box_half_extent, d.polytope.box_half_extent);

@@ -10,6 +10,7 @@ namespace gust::corridor {
 CorridorComponentConfig CorridorComponentConfig::load(const ConfigNode& root) {
   CorridorComponentConfig c;
   c.corridor = CorridorOptions::load(root);
+  c.require_map = root.get<bool>("require_map", c.require_map);
   return c;
 }
 
@@ -52,6 +53,11 @@ void CorridorComponent::on_path(const msg::ReferencePath& path) {
   has_path_ = true;
   path_id_ = path.path_id();
   revision_ = 0;
+  if (config_.require_map && !view_) {
+    waiting_for_map_ = true;
+    spdlog::info("corridor: path {} waits for the first occupancy_map", path_id_);
+    return;
+  }
   build_and_publish(BuildTrigger::kNewPath, /*publish_failure=*/true);
 }
 
@@ -87,6 +93,11 @@ void CorridorComponent::on_map(const msg::OccupancyMap& map) {
   map_min_ = lo;
   map_max_ = hi;
   if (!has_path_) return;
+  if (waiting_for_map_) {
+    waiting_for_map_ = false;
+    build_and_publish(BuildTrigger::kNewPath, /*publish_failure=*/true);
+    return;
+  }
   if (corridor_.polytopes.empty()) {
     // The last build failed: the new map may allow one. Another failure is not published
     // again (the latched empty corridor already says it).

@@ -27,8 +27,10 @@
 // Obstacles are occupied voxel CENTRES (unknown space is not an obstacle, the
 // OccupancyView policy of the frontend): a voxel cube reaches up to half its diagonal
 // (0.087 m at 0.1 m) closer than its centre, so choose polytope.inflation_radius with
-// that in mind. Without any map yet a path gets a corridor from the local boxes alone
-// (what an empty map would give), rebuilt when a map with obstacles in it arrives.
+// that in mind. Without any map yet a path waits for the first map (`require_map`, the
+// default; then it is built at once), or, with require_map false, gets a corridor from the
+// local boxes alone (what an empty map would give), rebuilt when a map with obstacles in
+// it arrives.
 // Parameters: CorridorComponentConfig = CorridorOptions (config/corridor.yaml).
 // Time budget: well inside the 100 ms map period. A build costs ~0.1-0.3 ms per polytope
 // (bench/corridor; 0.25 ms for the 5 m, 2-polytope test path), decoding the 12 x 12 x 6 m
@@ -53,6 +55,11 @@ namespace gust::corridor {
 
 struct CorridorComponentConfig {
   CorridorOptions corridor;  // the whole file (top-level keys of config/corridor.yaml)
+  // true (the safe default): no corridor before the first occupancy_map. A restarted
+  // gust_corridor may get the latched path before the latched map; a corridor from the
+  // local boxes alone would then cross obstacles the NMPC must respect. false: build from
+  // the boxes alone until a map arrives (bring-up without mapping). Key `require_map`.
+  bool require_map = true;
 
   // Reads the whole file; throws ConfigError naming the key.
   static CorridorComponentConfig load(const ConfigNode& root);
@@ -106,6 +113,7 @@ class CorridorComponent {
   Eigen::Vector3d map_max_ = Eigen::Vector3d::Zero();
 
   bool has_path_ = false;
+  bool waiting_for_map_ = false;  // a path arrived before the first map (require_map)
   uint32_t path_id_ = 0;
   uint32_t revision_ = 0;  // of the corridor of path_id_
   std::vector<Eigen::Vector3d> samples_;
