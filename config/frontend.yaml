@@ -9,6 +9,11 @@ odometry_timeout_s: 0.5       # s, no planning when odometry is older (receive t
 hold_deceleration: 1.5        # m/s^2, braking of the HOLD path (fastest axis)
 hold_duration_s: 2.0          # s, at rest at the end of the HOLD path
 use_force_estimate: true      # false: plan with zero force (the force-unaware baseline)
+force_envelope: 9.81          # m/s^2 per axis: larger external_force estimates are faults (2 g thrust - g)
+corridor_inflation_radius: 0.3  # m, = corridor.yaml polytope.inflation_radius (clearance rule)
+geofence:                     # m, world: goals outside are refused, paths never leave it
+  min: [-10000.0, -10000.0, -10000.0]   # effectively unbounded, but finite
+  max: [10000.0, 10000.0, 10000.0]
 map_policy:
   unknown_in_window: free     # unknown voxels inside the window (replans cover new obstacles)
   outside_window: occupied    # the search stays inside the map window
@@ -25,16 +30,16 @@ search:
   position_resolution: 0.1    # m, node hashing voxel
   velocity_resolution: 0.0    # m/s, 0: position-only hashing
   collision_substeps: 15      # checks per tau
-  inflation_radius: 0.3       # m, body radius for collision checks
+  inflation_radius: 0.3       # m, body radius for collision checks (raised per map if the corridor needs more)
   shot_distance: 3.0          # m, analytic shot tried this close to the goal
-  goal_search_radius: 1.0     # m, an occupied goal moves to the nearest free point within this
+  goal_search_radius: 1.0     # m, an occupied goal moves to the nearest free point within this, on the vehicle's side
   yaw_min_speed: 0.2          # m/s, slower: yaw held
   time_budget_ms: 50.0        # ms, wall time per search
   max_expansions: 20000
 replan:
   force_dead_band: 0.5        # m/s^2 per axis: smaller components count as 0
   force_dead_band_hysteresis: 0.25 # m/s^2: an axis past the band returns to 0 below 0.25
-  force_replan_threshold: 0.5 # m/s^2 per axis change from the path's force
+  force_replan_threshold: 0.5 # m/s^2 per axis change of the nominal from the path's force (or the residual bound if larger)
   force_jump_stop: 10.0       # m/s^2 per axis jump between estimates -> HOLD
   tracking_replan_distance: 1.0   # m, reference vs prediction
   odometry_stop_distance: 2.0     # m, odometry vs prediction -> HOLD
@@ -45,5 +50,7 @@ replan:
   max_plan_failures: 3        # failed searches in a row -> HOLD
   hold_retry_s: 1.0           # s in HOLD before planning again
   min_replan_interval_s: 0.2  # s between soft-triggered replans
-  map_check_stride: 5         # check every 5th path sample against a new map
+  min_force_replan_interval_s: 2.0  # s between force-triggered replans
+  stall_replan_s: 2.0         # s after a goal-reaching path ended without reaching the goal -> replan
+  map_check_stride: 5         # check every 5th path sample against a new map (and the polyline between)
   map_check_rate_hz: 20.0     # at most this often

@@ -2,9 +2,11 @@
 # the collision checkers (analytic, OccupancyView exact and pre-labelled), the replanning
 # state machine and the frontend config.
 add_library(gust_frontend_lib
+  src/clearance.cpp
   src/collision_checker.cpp
   src/double_integrator.cpp
   src/frontend_config.cpp
+  src/geofence.cpp
   src/kinodynamic_astar.cpp
   src/occupancy_checker.cpp
   src/replan_state_machine.cpp

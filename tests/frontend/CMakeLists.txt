@@ -13,6 +13,14 @@ target_link_libraries(gust_frontend_tests PRIVATE gust_frontend_lib gust_mapping
 target_compile_definitions(gust_frontend_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(gust_frontend_tests)
 
+# The clearance rule against the corridor library's own check (issue 16).
+if(TARGET gust_corridor_lib)
+  add_executable(gust_frontend_clearance_tests clearance_property_test.cpp)
+  target_link_libraries(gust_frontend_clearance_tests PRIVATE gust_frontend_lib gust_corridor_lib
+    gust_mapping_lib GTest::gtest_main gust_warnings)
+  gtest_discover_tests(gust_frontend_clearance_tests PROPERTIES TIMEOUT 300)
+endif()
+
 if(TARGET gust_frontend_component)
   add_executable(gust_frontend_component_tests component_test.cpp)
   target_link_libraries(gust_frontend_component_tests PRIVATE gust_frontend_component gust_mapping_lib

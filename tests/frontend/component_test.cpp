@@ -23,20 +23,12 @@ const Eigen::Vector3d kWindowCenter(2.5, 0.0, 1.5), kWindowHalf(4.5, 3.5, 2.0);
 
 // The map the mapping component would publish after one scan of `trees` (+ ground).
 msg::OccupancyMap make_map(const std::vector<Tree>& trees, uint64_t revision) {
-  mapping::MapBuilderConfig cfg;
-  cfg.resolution = 0.1;
-  cfg.max_range = kWindowHalf.norm() + 1.0;
-  cfg.max_clearing_range = cfg.max_range;
-  cfg.window_half_extent = kWindowHalf;
-  cfg.prune_outside_window = false;
-  mapping::MapBuilder builder(cfg);
-  std::vector<Eigen::Vector3f> pts;
-  for (const Eigen::Vector3d& p : test_worlds::forest_surface_points(trees, kWindowCenter, kWindowHalf))
-    pts.push_back((p - kWindowCenter).cast<float>());
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.translation() = kWindowCenter;
-  EXPECT_TRUE(builder.insert(pts, pose, 1).accepted);
-  const mapping::MapSnapshot s = builder.serialize_window(kWindowCenter);
+  std::string error;
+  const auto snapshot = test_worlds::scan_snapshot(
+      test_worlds::forest_surface_points(trees, kWindowCenter, kWindowHalf), kWindowCenter, kWindowHalf, 0.1,
+      &error);
+  EXPECT_TRUE(snapshot) << error;
+  const mapping::MapSnapshot& s = *snapshot;
   msg::OccupancyMap m;
   m.header(msgs::make_header(s.stamp, 0, "world"));
   m.revision(revision);
@@ -78,6 +70,7 @@ class FrontendOnBus : public ::testing::Test {
   Eigen::Vector3d odom_p = kStart;
   double odom_x_override = 0.0;
   bool odom_nan = false;
+  double odom_qw = 1.0;
 
   void SetUp() override { start(FrontendComponentConfig{}); }
 
@@ -96,7 +89,7 @@ class FrontendOnBus : public ::testing::Test {
       o.header(msgs::make_header(bus.now(), 0, "world"));
       o.position(msgs::to_msg(odom_p));
       if (odom_nan) o.position().x(std::nan(""));
-      o.orientation().w(1.0);
+      o.orientation().w(odom_qw);
       o.status(msg::ESTIMATE_OK);
       odom_pub.publish(o);
     });
@@ -111,10 +104,14 @@ class FrontendOnBus : public ::testing::Test {
     g.z(p.z());
     goal_pub.publish(g);
   }
-  void send_force(const Eigen::Vector3d& f, bool valid = true) {
+  // An estimate f; with nominal_valid its nominal is f too (residual bound `bound`).
+  void send_force(const Eigen::Vector3d& f, bool valid = true, bool nominal_valid = true, double bound = 0.0) {
     msg::ExternalForce m;
     m.header(msgs::make_header(bus.now(), 0, "world"));
     m.force(msgs::to_msg(f));
+    m.nominal_force(msgs::to_msg(f));
+    m.nominal_valid(nominal_valid);
+    m.residual_bound(msgs::to_msg(Eigen::Vector3d::Constant(bound)));
     m.valid(valid);
     m.status(valid ? msg::ESTIMATE_OK : msg::ESTIMATE_INVALID);
     force_pub.publish(m);
@@ -201,7 +198,9 @@ TEST_F(FrontendOnBus, ForceBeyondTheBoundReplansWithThatForce) {
   const msg::PlannerStatus& replan = statuses[statuses.size() - 2];
   EXPECT_EQ(replan.state(), msg::PLANNER_REPLAN);
   EXPECT_EQ(replan.previous(), msg::PLANNER_EXECUTE);
-  EXPECT_EQ(replan.reason(), "force_changed: force changed by 1.2 m/s^2 on y (> 0.5)");
+  EXPECT_EQ(replan.reason(),
+            "force_changed: force changed by 1.2 m/s^2 on y (> 0.5, max of force_replan_threshold 0.5 "
+            "and the residual bound 0)");
   EXPECT_EQ(statuses.back().state(), msg::PLANNER_EXECUTE);
   EXPECT_EQ(statuses.back().replans(), 1u);
   const msg::ReferencePath& p = paths.back();
@@ -389,10 +388,13 @@ TEST_F(FrontendOnBus, GoalReachedGoesToDoneAndANewGoalPlansAgain) {
 
 TEST_F(FrontendOnBus, ForceJumpHoldsWithABrakingPath) {
   to_execute();
-  send_force({0.0, 0.0, 0.0});
+  // Raw estimates (no nominal yet): the jump stop looks at them, within the envelope.
+  send_force({-5.0, 0.0, 0.0}, true, /*nominal_valid=*/false);
   run(0.1);
-  send_force({11.0, 0.0, 0.0});
+  send_force({6.0, 0.0, 0.0}, true, /*nominal_valid=*/false);
   run(0.1);
+  EXPECT_EQ(fe->counters().forces_without_nominal, 1u);  // the 6 was gated (an 11 m/s^2 jump)
+  EXPECT_EQ(fe->counters().gated_forces, 1u);
   EXPECT_EQ(fe->state(), PlannerState::kHold);
   EXPECT_EQ(statuses.back().state(), msg::PLANNER_HOLD);
   EXPECT_EQ(statuses.back().reason(), "force_jump: force estimate jumped by 11 m/s^2 on x (> 10)");
@@ -447,6 +449,84 @@ TEST_F(FrontendOnBus, MalformedInputsAreDroppedAndCounted) {
   EXPECT_GT(clearance(paths.front(), kTree), 0.3 - 0.06);
 }
 
+// Issue 16 item 2: a valid-marked 1e6 m/s^2 estimate is refused, reported, never planned with.
+TEST_F(FrontendOnBus, ImplausibleForceIsRefusedReportedAndNeverPlannedWith) {
+  to_execute();
+  send_force({0.0, 1.0e6, 0.0});
+  run(0.1);
+  EXPECT_EQ(fe->counters().rejected_forces, 1u);
+  EXPECT_EQ(fe->state(), PlannerState::kHold);
+  EXPECT_EQ(statuses.back().state(), msg::PLANNER_HOLD);
+  EXPECT_EQ(statuses.back().reason().rfind("force_implausible: external_force refused: force (0, 1e+06, 0) "
+                                           "outside the physical envelope +-9.81 m/s^2", 0),
+            0u)
+      << statuses.back().reason();
+  EXPECT_EQ(fe->status().accepted_force, Eigen::Vector3d::Zero());
+  ASSERT_EQ(paths.size(), 2u);  // the braking path
+  EXPECT_EQ(msgs::to_eigen(paths.back().nominal_force()), Eigen::Vector3d::Zero());
+  // Once estimates are plausible again, the hold retry plans with them.
+  send_force({0.0, 1.0, 0.0});
+  run(1.5);
+  EXPECT_EQ(fe->state(), PlannerState::kExecute);
+  EXPECT_EQ(msgs::to_eigen(paths.back().nominal_force()), Eigen::Vector3d(0.0, 1.0, 0.0));
+}
+
+TEST_F(FrontendOnBus, ForceChangeInsideTheResidualBoundKeepsThePath) {
+  to_execute();
+  send_force({0.0, 1.2, 0.0}, true, true, /*bound=*/1.5);
+  run(0.5);
+  EXPECT_EQ(paths.size(), 1u);
+  EXPECT_EQ(fe->state(), PlannerState::kExecute);
+  EXPECT_EQ(fe->status().accepted_force, Eigen::Vector3d(0.0, 1.2, 0.0));
+}
+
+TEST_F(FrontendOnBus, NonUnitQuaternionOdometryIsRefused) {
+  map_pub.publish(one_tree_map());
+  odom_qw = 1.3;
+  send_goal(kGoal);
+  run(0.5);
+  EXPECT_GE(fe->counters().rejected_odometry, 20u);
+  EXPECT_EQ(fe->state(), PlannerState::kWaitGoal);  // no usable odometry: nothing planned
+  EXPECT_TRUE(paths.empty());
+  odom_qw = 1.0;
+  send_goal(kGoal);
+  run(0.3);
+  EXPECT_EQ(fe->state(), PlannerState::kExecute);
+}
+
+class FencedFrontendOnBus : public FrontendOnBus {
+ protected:
+  void SetUp() override {
+    FrontendComponentConfig c;
+    c.geofence.min = {-10, -10, -1};
+    c.geofence.max = {10, 10, 5};
+    start(c);
+  }
+};
+
+TEST_F(FencedFrontendOnBus, GoalOutsideTheGeofenceIsRefusedWithItsId) {
+  map_pub.publish(one_tree_map());
+  send_goal({20, 0, 1}, 5);
+  run(0.3);
+  EXPECT_EQ(fe->counters().refused_goals, 1u);
+  EXPECT_TRUE(paths.empty());
+  ASSERT_FALSE(statuses.empty());
+  EXPECT_EQ(statuses.back().state(), msg::PLANNER_WAIT_GOAL);
+  EXPECT_EQ(statuses.back().goal_id(), 5u);
+  EXPECT_EQ(statuses.back().reason(),
+            "goal_refused: goal 5 refused: (20, 0, 1) is outside the geofence (-10, -10, -1) .. (10, 10, 5)");
+  // While flying: the mission ends with a braking path, and nothing retries.
+  send_goal(kGoal, 6);
+  run(0.3);
+  ASSERT_EQ(fe->state(), PlannerState::kExecute);
+  send_goal({0, 0, 7}, 7);
+  run(2.0);
+  EXPECT_EQ(fe->state(), PlannerState::kHold);
+  EXPECT_EQ(statuses.back().reason().rfind("goal_refused: goal 7 refused", 0), 0u);
+  EXPECT_FALSE(paths.back().reaches_goal());
+  EXPECT_EQ(fe->counters().refused_goals, 2u);
+}
+
 TEST(FrontendComponentConfig, ShippedFileLoadsStrictlyWithTheDefaults) {
   const auto c = FrontendComponentConfig::load_file(GUST_SOURCE_DIR "/config/frontend.yaml");
   const FrontendComponentConfig d;
@@ -459,6 +539,15 @@ TEST(FrontendComponentConfig, ShippedFileLoadsStrictlyWithTheDefaults) {
   EXPECT_EQ(c.map_policy.unknown_in_window, d.map_policy.unknown_in_window);
   EXPECT_EQ(c.map_policy.outside_window, d.map_policy.outside_window);
   EXPECT_DOUBLE_EQ(c.frontend.search.time_budget_ms, d.frontend.search.time_budget_ms);
+  EXPECT_DOUBLE_EQ(c.force_envelope, d.force_envelope);
+  EXPECT_DOUBLE_EQ(c.corridor_inflation_radius, d.corridor_inflation_radius);
+  EXPECT_EQ(c.geofence.min, d.geofence.min);
+  EXPECT_EQ(c.geofence.max, d.geofence.max);
+  EXPECT_DOUBLE_EQ(c.frontend.replan.min_force_replan_interval_s, d.frontend.replan.min_force_replan_interval_s);
+  EXPECT_DOUBLE_EQ(c.frontend.replan.stall_replan_s, d.frontend.replan.stall_replan_s);
+  // One clearance rule: the frontend's idea of the corridor radius is the corridor's.
+  const ConfigNode corridor = ConfigNode::load_file(GUST_SOURCE_DIR "/config/corridor.yaml");
+  EXPECT_DOUBLE_EQ(corridor.child("polytope").get<double>("inflation_radius", -1.0), c.corridor_inflation_radius);
 }
 
 TEST(FrontendComponentConfig, BadValuesNameTheKey) {
@@ -476,6 +565,9 @@ TEST(FrontendComponentConfig, BadValuesNameTheKey) {
   EXPECT_NE(error("hold_deceleration: 0\n").find("key 'hold_deceleration'"), std::string::npos);
   EXPECT_NE(error("map_policy:\n  outside_window: maybe\n").find("map_policy.outside_window"), std::string::npos);
   EXPECT_NE(error("tick_rate: 20\n").find("tick_rate"), std::string::npos);
+  EXPECT_NE(error("force_envelope: 0\n").find("key 'force_envelope'"), std::string::npos);
+  EXPECT_NE(error("geofence:\n  min: [0, 0, 0]\n  max: [1, -1, 1]\n").find("geofence.max"), std::string::npos);
+  EXPECT_NE(error("replan:\n  stall_replan_s: 0\n").find("replan.stall_replan_s"), std::string::npos);
   FrontendComponentConfig c;
   c.hold_duration_s = 0.0;
   EXPECT_EQ(c.validate(), "hold_duration_s = 0: must be in [0.1, 60] s");

@@ -87,17 +87,15 @@ inline std::vector<Eigen::Vector3d> forest_surface_points(const std::vector<Tree
   return pts;
 }
 
-// One scan of those points from a sensor at `center` (identity orientation) into a
-// MapBuilder at `resolution`, the window around `center` serialised and parsed back: the
-// OccupancyView the frontend would receive on `occupancy_map`. nullopt (and *error) when
-// the mapping pipeline refuses.
-inline std::optional<mapping::OccupancyView> forest_view(const std::vector<Tree>& trees,
+// One scan of world `points` from a sensor at `center` (identity orientation) into a
+// MapBuilder at `resolution`, the window of half extent `half` around `center` serialised:
+// the occupancy_map content the mapping component would publish. nullopt (and *error) when
+// the mapping pipeline refuses the cloud.
+inline std::optional<mapping::MapSnapshot> scan_snapshot(const std::vector<Eigen::Vector3d>& points,
                                                          const Eigen::Vector3d& center,
                                                          const Eigen::Vector3d& half,
                                                          double resolution = 0.1,
-                                                         bool ground = true,
-                                                         std::string* error = nullptr,
-                                                         const mapping::OccupancyPolicy& policy = {}) {
+                                                         std::string* error = nullptr) {
   mapping::MapBuilderConfig cfg;
   cfg.resolution = resolution;
   cfg.max_range = std::min(200.0 * resolution, half.norm() + 1.0);
@@ -106,16 +104,30 @@ inline std::optional<mapping::OccupancyView> forest_view(const std::vector<Tree>
   cfg.prune_outside_window = false;
   mapping::MapBuilder builder(cfg);
   std::vector<Eigen::Vector3f> sensor_points;
-  for (const Eigen::Vector3d& p : forest_surface_points(trees, center, half, ground))
-    sensor_points.push_back((p - center).cast<float>());
+  for (const Eigen::Vector3d& p : points) sensor_points.push_back((p - center).cast<float>());
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = center;
   const mapping::InsertSummary s = builder.insert(sensor_points, pose, 1);
   if (!s.accepted) {
-    if (error) *error = "MapBuilder dropped the forest cloud: " + s.brief();
+    if (error) *error = "MapBuilder dropped the cloud: " + s.brief();
     return std::nullopt;
   }
-  return mapping::OccupancyView::parse(builder.serialize_window(center), policy, error);
+  return builder.serialize_window(center);
+}
+
+// The forest's points scanned (scan_snapshot) and parsed back: the OccupancyView the
+// frontend would receive on `occupancy_map`.
+inline std::optional<mapping::OccupancyView> forest_view(const std::vector<Tree>& trees,
+                                                         const Eigen::Vector3d& center,
+                                                         const Eigen::Vector3d& half,
+                                                         double resolution = 0.1,
+                                                         bool ground = true,
+                                                         std::string* error = nullptr,
+                                                         const mapping::OccupancyPolicy& policy = {}) {
+  const auto snapshot =
+      scan_snapshot(forest_surface_points(trees, center, half, ground), center, half, resolution, error);
+  if (!snapshot) return std::nullopt;
+  return mapping::OccupancyView::parse(*snapshot, policy, error);
 }
 
 }  // namespace gust::frontend::test_worlds

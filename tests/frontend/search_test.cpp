@@ -243,7 +243,7 @@ TEST(KinodynamicAstar, GoalDeepInAnObstacleFails) {
   EXPECT_EQ(s.status, SearchStatus::kGoalInCollision);
   EXPECT_FALSE(s.usable);
   EXPECT_TRUE(path.empty());
-  EXPECT_NE(s.message.find("no free point within 1 m"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("no free point on the vehicle's side within 1 m"), std::string::npos) << s.message;
 }
 
 // A hollow box: the inside is free and unreachable from outside.

@@ -26,7 +26,17 @@ class Fsm : public ::testing::Test {
     last = fsm.step(in);
     in.new_goal.reset();
     in.force_valid = false;
+    in.nominal_valid = false;
+    in.force_refused = false;
     return last;
+  }
+  // An estimate whose raw force and nominal are both f (residual bound `bound` per axis).
+  void set_force(const Eigen::Vector3d& f, double bound = 0.0) {
+    in.force_valid = true;
+    in.force = f;
+    in.nominal_valid = true;
+    in.nominal_force = f;
+    in.residual_bound = Eigen::Vector3d::Constant(bound);
   }
   void set_goal(const Eigen::Vector3d& p, uint32_t id = 1) { in.new_goal = GoalInput{id, p, 0.0}; }
   // A path from the request's start to `end`, duration `d`, with the request's force.
@@ -98,8 +108,7 @@ TEST_F(Fsm, WaitsForAGoalThenPlansFromOdometryAndExecutes) {
   EXPECT_FALSE(last.plan);
   EXPECT_FALSE(last.transition);
   at({1, 2, 1}, {0.1, 0, 0});
-  in.force_valid = true;
-  in.force = {0.3, 2.0, -0.1};  // x and z inside the dead band
+  set_force({0.3, 2.0, -0.1});  // x and z inside the dead band
   set_goal({6, 2, 1.5}, 7);
   tick();
   expect_transition(last, S::kWaitGoal, S::kPlan, R::kNewGoal);
@@ -123,14 +132,12 @@ TEST_F(Fsm, WaitsForAGoalThenPlansFromOdometryAndExecutes) {
 
 TEST_F(Fsm, ForceBeyondTheBoundTriggersAReplanFromThePrediction) {
   to_execute();
-  in.force_valid = true;
-  in.force = {0.45, 0, 0};  // dead band: still zero
+  set_force({0.45, 0, 0});  // dead band: still zero
   tick();
   EXPECT_FALSE(last.transition);
   EXPECT_EQ(fsm.accepted_force(), Eigen::Vector3d::Zero());
   at({0.5, 0, 1}, {1.2, 0.1, 0});
-  in.force_valid = true;
-  in.force = {0, 0.7, 0};
+  set_force({0, 0.7, 0});
   tick();
   expect_transition(last, S::kExecute, S::kReplan, R::kForceChanged);
   EXPECT_NE(last.transition->message.find("0.7 m/s^2 on y"), std::string::npos)
@@ -148,8 +155,7 @@ TEST_F(Fsm, ForceBeyondTheBoundTriggersAReplanFromThePrediction) {
   EXPECT_EQ(fsm.status().path_id, 2u);
   // The new path assumed 0.7: the same force no longer triggers.
   for (int i = 0; i < 10; ++i) {
-    in.force_valid = true;
-    in.force = {0, 0.9, 0};
+    set_force({0, 0.9, 0});
     tick();
     EXPECT_FALSE(last.transition);
   }
@@ -161,8 +167,7 @@ TEST_F(Fsm, ForceFlickeringAtTheDeadBandEdgeReplansOnce) {
   to_execute();
   int replans = 0;
   for (int i = 0; i < 60; ++i) {
-    in.force_valid = true;
-    in.force = {0, i % 2 ? 0.44 : 0.56, 0};
+    set_force({0, i % 2 ? 0.44 : 0.56, 0});
     at({0.2 + 0.01 * i, 0, 1});
     tick();
     if (last.transition && last.transition->to == S::kReplan) {
@@ -175,8 +180,7 @@ TEST_F(Fsm, ForceFlickeringAtTheDeadBandEdgeReplansOnce) {
   EXPECT_EQ(fsm.accepted_force(), Eigen::Vector3d(0, 0.44, 0));
   // Well below the release (0.5 - 0.25): off again, and the 0.44 path force changed by
   // 0.44 <= 0.5: no replan for that.
-  in.force_valid = true;
-  in.force = {0, 0.1, 0};
+  set_force({0, 0.1, 0});
   tick();
   EXPECT_EQ(fsm.accepted_force(), Eigen::Vector3d::Zero());
 }
@@ -367,12 +371,10 @@ TEST_F(Fsm, RepeatedPlanFailuresHoldThenRetryAfterTheHoldTime) {
 }
 
 TEST_F(Fsm, ForceJumpStops) {
-  in.force_valid = true;
-  in.force = {0, 1, 0};
+  set_force({0, 1, 0});
   tick();
   to_execute();
-  in.force_valid = true;
-  in.force = {0, 12, 0};  // +11 on y
+  set_force({0, 12, 0});  // +11 on y
   tick();
   expect_transition(last, S::kExecute, S::kHold, R::kForceJump);
   EXPECT_TRUE(last.hold);
@@ -396,8 +398,7 @@ TEST_F(Fsm, OdometryFarFromThePredictionStops) {
 
 TEST_F(Fsm, NonFiniteInputsAreIgnored) {
   to_execute();
-  in.force_valid = true;
-  in.force = {std::nan(""), 5, 0};
+  set_force({std::nan(""), 5, 0});
   tick();
   EXPECT_FALSE(last.transition);
   EXPECT_EQ(fsm.accepted_force(), Eigen::Vector3d::Zero());
@@ -407,11 +408,144 @@ TEST_F(Fsm, NonFiniteInputsAreIgnored) {
   EXPECT_EQ(fsm.status().goal_id, 1u);
 }
 
+// Issue 16: the accepted force follows the estimator's nominal, not the raw estimate.
+TEST_F(Fsm, PlansWithTheNominalForceNotTheRawEstimate) {
+  at({0, 0, 1}, {0, 0, 0});
+  in.force_valid = true;
+  in.force = {0, 3.1, 0};  // a turbulent sample
+  in.nominal_valid = true;
+  in.nominal_force = {0, 1.6, 0.2};
+  in.residual_bound = {0.5, 1.5, 0.5};
+  set_goal({5, 0, 1});
+  tick();
+  ASSERT_TRUE(last.plan);
+  EXPECT_EQ(last.plan->problem.nominal_force, Eigen::Vector3d(0, 1.6, 0));  // z in the dead band
+  EXPECT_EQ(fsm.status().accepted_force, Eigen::Vector3d(0, 1.6, 0));
+  succeed({5, 0, 1});
+  // Estimates without nominal_valid leave the accepted force alone.
+  in.force_valid = true;
+  in.force = {0, -4, 0};
+  tick();
+  EXPECT_EQ(fsm.accepted_force(), Eigen::Vector3d(0, 1.6, 0));
+  EXPECT_FALSE(last.transition);
+}
+
+TEST_F(Fsm, ForceChangeInsideTheResidualBoundDoesNotReplan) {
+  to_execute();  // path force 0
+  for (int i = 0; i < 40; ++i) {
+    set_force({0, 1.2, 0}, /*bound=*/1.5);  // |1.2 - 0| <= max(0.5, 1.5)
+    tick();
+    ASSERT_FALSE(last.transition) << last.transition->message;
+  }
+  set_force({0, 1.2, 0}, /*bound=*/0.8);  // beyond the bound now
+  tick();
+  expect_transition(last, S::kExecute, S::kReplan, R::kForceChanged);
+  EXPECT_NE(last.transition->message.find("1.2 m/s^2 on y (> 0.8"), std::string::npos)
+      << last.transition->message;
+  EXPECT_NE(last.transition->message.find("residual bound 0.8"), std::string::npos);
+}
+
+TEST_F(Fsm, ForceReplansAtMostOncePerMinForceReplanInterval) {
+  to_execute();
+  set_force({0, 1.0, 0});
+  tick();
+  expect_transition(last, S::kExecute, S::kReplan, R::kForceChanged);
+  const TimeNs first = in.now;
+  succeed({5, 0, 1});
+  // The nominal keeps moving (unsteady wind): no force replan for 2 s.
+  int replans = 0;
+  TimeNs second = 0;
+  for (int i = 0; i < 60; ++i) {
+    set_force({0, i % 2 ? 2.0 : 3.0, 0});
+    at({0.2 + 0.01 * i, 0, 1});
+    tick();
+    if (last.transition && last.transition->to == S::kReplan) {
+      EXPECT_EQ(last.transition->reason, R::kForceChanged);
+      if (replans++ == 0) second = in.now;
+      succeed({5, 0, 1});
+    }
+  }
+  EXPECT_EQ(replans, 1);
+  EXPECT_GE(to_sec(second - first), 2.0);
+  EXPECT_LT(to_sec(second - first), 2.0 + to_sec(kTick) + 1e-9);
+  // Other soft triggers keep their own shorter interval.
+  in.nmpc_replan_request = true;
+  tick();
+  in.nmpc_replan_request = false;
+  EXPECT_TRUE(last.transition && last.transition->reason == R::kNmpcReplanRequest);
+}
+
+TEST_F(Fsm, ImplausibleForceHoldsAndKeepsHolding) {
+  to_execute();
+  in.force_refused = true;
+  in.force_refusal = "force (0, 1e+06, 0) outside the physical envelope +-9.81 m/s^2";
+  tick();
+  expect_transition(last, S::kExecute, S::kHold, R::kForceImplausible);
+  EXPECT_NE(fsm.status().reason.find("external_force refused: force (0, 1e+06, 0)"), std::string::npos)
+      << fsm.status().reason;
+  EXPECT_EQ(fsm.accepted_force(), Eigen::Vector3d::Zero());  // never planned with
+  // Refusals go on: no retry while they last.
+  for (int i = 0; i < 40; ++i) {
+    in.force_refused = true;
+    in.force_refusal = "force (0, 1e+06, 0) outside the physical envelope +-9.81 m/s^2";
+    tick();
+    ASSERT_FALSE(last.transition);
+    ASSERT_EQ(last.state, S::kHold);
+  }
+  for (int i = 0; i < 20 && !last.transition; ++i) tick();
+  expect_transition(last, S::kHold, S::kPlan, R::kHoldRetry);
+}
+
+// Table II (0, 2, 0) seed 3: the path ended, the vehicle stuck short of the goal.
+TEST_F(Fsm, StalledShortOfTheGoalReplans) {
+  to_execute();  // a 4 s path to (5, 0, 1)
+  const TimeNs path_start = in.now - kTick;
+  at({4.6, 0, 1}, {0, 0, 0});
+  in.prediction_end = {4.6, 0, 1};  // 0.4 m short, the prediction not moving on
+  TimeNs fired = 0;
+  while (in.now < path_start + from_sec(10.0)) {
+    tick();
+    if (last.transition) {
+      fired = in.now;
+      break;
+    }
+  }
+  ASSERT_TRUE(last.transition);
+  expect_transition(last, S::kExecute, S::kReplan, R::kStalled);
+  EXPECT_NE(last.transition->message.find("goal 1 not reached"), std::string::npos) << last.transition->message;
+  EXPECT_NE(last.transition->message.find("0.4 m from it (tolerance 0.15)"), std::string::npos);
+  // 4 s path, then stall_replan_s = 2 s.
+  EXPECT_NEAR(to_sec(fired - path_start), 6.0, 2 * to_sec(kTick));
+}
+
+TEST_F(Fsm, RefusedGoalWaitsWhenIdleAndHoldsWhenFlying) {
+  StepOutput r = fsm.refuse_goal(in.now, 9, "(2e+04, 0, 1) is outside the geofence");
+  ASSERT_TRUE(r.transition);
+  EXPECT_EQ(r.transition->to, S::kWaitGoal);
+  EXPECT_EQ(r.transition->reason, R::kGoalRefused);
+  EXPECT_EQ(fsm.status().goal_id, 9u);
+  EXPECT_EQ(fsm.status().reason, "goal_refused: goal 9 refused: (2e+04, 0, 1) is outside the geofence");
+  to_execute();
+  r = fsm.refuse_goal(in.now, 10, "outside");
+  EXPECT_EQ(r.state, S::kHold);
+  EXPECT_TRUE(r.hold);
+  EXPECT_FALSE(fsm.goal());
+  // No goal: HOLD does not retry.
+  for (int i = 0; i < 60; ++i) {
+    tick();
+    ASSERT_FALSE(last.transition);
+    ASSERT_FALSE(last.plan);
+  }
+  set_goal({1, 1, 1}, 11);
+  tick();
+  expect_transition(last, S::kHold, S::kPlan, R::kNewGoal);
+}
+
 TEST(ReplanStateMachine, NamesEveryStateAndReason) {
   for (S s : {S::kWaitGoal, S::kPlan, S::kExecute, S::kReplan, S::kHold, S::kDone})
     EXPECT_STRNE(to_string(s), "unknown");
   EXPECT_STREQ(to_string(S::kWaitGoal), "WAIT_GOAL");
-  for (int r = 0; r <= static_cast<int>(R::kHoldRetry); ++r)
+  for (int r = 0; r <= static_cast<int>(R::kGoalRefused); ++r)
     EXPECT_STRNE(to_string(static_cast<R>(r)), "unknown");
 }
 
@@ -444,6 +578,12 @@ TEST(ReplanOptions, ValidateAndLoadStrictly) {
   o = ReplanOptions{};
   o.max_plan_failures = 0;
   EXPECT_EQ(o.validate(), "max_plan_failures = 0: must be >= 1");
+  o = ReplanOptions{};
+  o.min_force_replan_interval_s = -1;
+  EXPECT_EQ(o.validate(), "min_force_replan_interval_s = -1: must be >= 0 s");
+  o = ReplanOptions{};
+  o.stall_replan_s = 0;
+  EXPECT_EQ(o.validate(), "stall_replan_s = 0: must be > 0 s");
   EXPECT_THROW(ReplanStateMachine{o}, std::invalid_argument);
   const FrontendConfig c = FrontendConfig::load_string(
       "reference_dt: 0.02\nreplan:\n  hold_retry_s: 2.5\nsearch:\n  horizon: 6\n", "frontend.yaml");
@@ -480,6 +620,8 @@ TEST(FrontendConfig, ShippedFileLoadsWithTheDefaults) {
   EXPECT_DOUBLE_EQ(c.replan.force_jump_stop, d.replan.force_jump_stop);
   EXPECT_EQ(c.replan.map_check_stride, d.replan.map_check_stride);
   EXPECT_DOUBLE_EQ(c.replan.min_replan_interval_s, d.replan.min_replan_interval_s);
+  EXPECT_DOUBLE_EQ(c.replan.min_force_replan_interval_s, d.replan.min_force_replan_interval_s);
+  EXPECT_DOUBLE_EQ(c.replan.stall_replan_s, d.replan.stall_replan_s);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "gust/core/math.hpp"
+#include "gust/frontend/clearance.hpp"
 #include "gust/frontend/occupancy_checker.hpp"
 #include "gust/core/validate.hpp"
 
@@ -70,6 +71,11 @@ std::string FrontendComponentConfig::validate() const {
     return "hold_deceleration = " + num(hold_deceleration) + ": must be in (0, 30] m/s^2";
   if (!in(hold_duration_s, 0.1, 60.0))
     return "hold_duration_s = " + num(hold_duration_s) + ": must be in [0.1, 60] s";
+  if (!(in(force_envelope, 0.0, 100.0) && force_envelope > 0.0))
+    return "force_envelope = " + num(force_envelope) + ": must be in (0, 100] m/s^2";
+  if (!in(corridor_inflation_radius, 0.0, 5.0))
+    return "corridor_inflation_radius = " + num(corridor_inflation_radius) + ": must be in [0, 5] m";
+  if (std::string bad = geofence.validate(); !bad.empty()) return bad;
   return "";
 }
 
@@ -86,6 +92,13 @@ FrontendComponentConfig FrontendComponentConfig::load(const ConfigNode& root) {
   c.hold_duration_s = root.get<double>("hold_duration_s", c.hold_duration_s, in_range(0.1, 60.0));
   c.map_policy = mapping::OccupancyPolicy::load(root.child("map_policy"));
   c.use_force_estimate = root.get<bool>("use_force_estimate", c.use_force_estimate);
+  c.force_envelope = root.get<double>("force_envelope", c.force_envelope,
+                                      [](const double& v) -> std::string {
+                                        return v > 0.0 && v <= 100.0 ? "" : "a value in (0, 100] m/s^2";
+                                      });
+  c.corridor_inflation_radius =
+      root.get<double>("corridor_inflation_radius", c.corridor_inflation_radius, in_range(0.0, 5.0));
+  c.geofence = Geofence::load(root.child("geofence"));
   return c;
 }
 
@@ -104,6 +117,11 @@ const FrontendComponentConfig& checked(const FrontendComponentConfig& c) {
     throw std::invalid_argument("FrontendComponentConfig: " + bad);
   return c;
 }
+msgs::ForceGateOptions gate_options(const FrontendComponentConfig& c) {
+  msgs::ForceGateOptions o;
+  o.envelope = c.force_envelope;
+  return o;
+}
 FrontendComponentConfig wrap(const FrontendConfig& c) {
   FrontendComponentConfig out;
   out.frontend = c;
@@ -118,7 +136,8 @@ FrontendComponent::FrontendComponent(Bus& bus, const FrontendComponentConfig& co
     : bus_(bus),
       config_(checked(config)),
       astar_(config_.frontend.search),
-      fsm_(config_.frontend.replan) {
+      fsm_(config_.frontend.replan),
+      force_gate_(gate_options(config_)) {
   path_pub_ = bus_.advertise<msg::ReferencePath>("reference_path");
   status_pub_ = bus_.advertise<msg::PlannerStatus>("planner_status");
   bus_.subscribe<msg::Goal>("goal", [this](const msg::Goal& m) { on_goal(m); });
@@ -144,10 +163,28 @@ void FrontendComponent::warn(const std::string& what) {
 }
 
 void FrontendComponent::on_goal(const msg::Goal& m) {
-  const Eigen::Vector3d p(m.x(), m.y(), m.z());
-  if (!p.allFinite() || !std::isfinite(m.tolerance()) || m.tolerance() < 0.0) {
+  if (const std::string bad = msgs::check_goal(m); !bad.empty()) {
     ++counters_.rejected_goals;
-    warn("rejected goal " + std::to_string(m.id()) + ": non-finite position or bad tolerance");
+    warn("rejected goal " + std::to_string(m.id()) + ": " + bad);
+    return;
+  }
+  const Eigen::Vector3d p(m.x(), m.y(), m.z());
+  if (!config_.geofence.contains(p)) {
+    ++counters_.refused_goals;
+    pending_goal_.reset();  // an earlier goal of this tick is superseded too
+    std::ostringstream why;
+    why.precision(4);
+    why << "(" << p.x() << ", " << p.y() << ", " << p.z() << ") is outside the geofence "
+        << config_.geofence.describe();
+    const StepOutput out = fsm_.refuse_goal(bus_.now(), m.id(), why.str());
+    if (out.transition) {
+      if (out.transition->to == PlannerState::kHold) {
+        VehicleState from;
+        Eigen::Vector3d end;
+        publish_hold(bus_.now(), predict(bus_.now(), &from, &end) ? from : odometry_);
+      }
+      publish_status(*out.transition);
+    }
     return;
   }
   pending_goal_ = GoalInput{m.id(), p, m.tolerance()};
@@ -155,10 +192,9 @@ void FrontendComponent::on_goal(const msg::Goal& m) {
 
 void FrontendComponent::on_odometry(const msg::Odometry& m) {
   const auto& q = m.orientation();
-  if (!finite(m.position()) || !finite(m.velocity()) ||
-      !(std::isfinite(q.w()) && std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z()))) {
+  if (const std::string bad = msgs::check_odometry(m); !bad.empty()) {
     ++counters_.rejected_odometry;
-    warn("rejected odometry with non-finite fields");
+    warn("rejected odometry: " + bad);
     return;
   }
   if (!usable_status(m.status())) {
@@ -168,26 +204,38 @@ void FrontendComponent::on_odometry(const msg::Odometry& m) {
   odometry_.p = msgs::to_eigen(m.position());
   odometry_.v = msgs::to_eigen(m.velocity());
   odometry_.a = Eigen::Vector3d::Zero();
-  const Eigen::Quaterniond qe = msgs::to_eigen(q);
-  // A zero quaternion (e.g. an odometry source without attitude) keeps the last yaw.
-  if (qe.norm() > 0.5) odometry_yaw_ = yaw_of(qe);
+  odometry_yaw_ = yaw_of(msgs::to_eigen(q));  // a unit quaternion (check_odometry)
   have_odometry_ = true;
   odometry_received_ = bus_.now();
 }
 
 void FrontendComponent::on_force(const msg::ExternalForce& m) {
   if (!config_.use_force_estimate) return;
-  if (!finite(m.force())) {
+  if (const std::string bad = msgs::check_external_force(m, config_.force_envelope); !bad.empty()) {
     ++counters_.rejected_forces;
-    warn("rejected external_force with non-finite force");
+    warn("refused external_force: " + bad);
+    force_refusal_ = bad;
     return;
   }
   if (!m.valid() || !usable_status(m.status())) {
     ++counters_.unusable_forces;
     return;
   }
+  // The raw estimate feeds the jump stop.
   force_ = msgs::to_eigen(m.force());
   force_pending_ = true;
+  if (const std::string gated = force_gate_.check(m); !gated.empty()) {
+    ++counters_.gated_forces;
+    warn("external_force not used for the nominal: " + gated);
+    return;
+  }
+  if (!m.nominal_valid()) {
+    ++counters_.forces_without_nominal;
+    return;
+  }
+  nominal_force_ = msgs::to_eigen(m.nominal_force());
+  residual_bound_ = msgs::to_eigen(m.residual_bound());
+  nominal_pending_ = true;
 }
 
 void FrontendComponent::on_map(const msg::OccupancyMap& m) {
@@ -202,10 +250,26 @@ void FrontendComponent::on_map(const msg::OccupancyMap& m) {
            " (keeping the previous map)");
       return;
     }
+    // The clearance rule (clearance.hpp): the radius that keeps every accepted path
+    // coverable by the corridor on a map of this voxel.
+    const SearchOptions& configured = config_.frontend.search;
+    const double radius =
+        search_check_radius(configured, config_.corridor_inflation_radius, view->resolution(),
+                            config_.force_envelope, config_.frontend.reference_dt);
+    if (radius != astar_.options().inflation_radius) {
+      SearchOptions raised = configured;
+      raised.inflation_radius = radius;
+      astar_ = KinodynamicAstar(raised);
+      spdlog::info("frontend: checking at {:.3f} m on {:.3f} m voxels (search.inflation_radius {:.3f}, "
+                   "corridor {:.3f})",
+                   radius, view->resolution(), configured.inflation_radius, config_.corridor_inflation_radius);
+    }
+    map_check_spacing_ = max_check_spacing(radius, config_.corridor_inflation_radius, view->resolution(), 0.0);
     auto new_view = std::make_unique<mapping::OccupancyView>(std::move(*view));
-    auto new_checker =
-        std::make_unique<InflatedViewChecker>(*new_view, config_.frontend.search.inflation_radius);
-    // Checker first: the old checker points into the old view.
+    auto new_checker = std::make_unique<InflatedViewChecker>(*new_view, radius);
+    auto new_fenced = std::make_unique<FencedChecker>(*new_checker, config_.geofence);
+    // Checkers first: the old checkers point into the old view.
+    fenced_ = std::move(new_fenced);
     checker_ = std::move(new_checker);
     view_ = std::move(new_view);
   } catch (const std::exception& e) {
@@ -273,9 +337,18 @@ bool FrontendComponent::map_hits_path(TimeNs now) {
   map_unchecked_ = false;
   map_checked_before_ = true;
   last_map_check_ = now;
-  const int k = first_blocked_sample(path_, *checker_, config_.frontend.search.inflation_radius, now,
-                                     config_.frontend.replan.map_check_stride);
-  if (k < 0) return false;
+  // Every map_check_stride-th sample from now, and points between them at most
+  // map_check_spacing_ apart: the corridor's seed check sees the whole polyline.
+  std::vector<Eigen::Vector3d> pts;
+  const size_t stride = static_cast<size_t>(config_.frontend.replan.map_check_stride);
+  size_t first = 0;
+  while (first < path_.points.size() && path_.points[first].stamp < now) ++first;
+  for (size_t i = first; i < path_.points.size(); i += stride) pts.push_back(path_.points[i].p);
+  if (first < path_.points.size() && (path_.points.size() - 1 - first) % stride != 0)
+    pts.push_back(path_.points.back().p);
+  const int piece = first_blocked_piece(pts, *checker_, check_radius(), map_check_spacing_);
+  if (piece < 0) return false;
+  const int k = static_cast<int>(std::min(first + static_cast<size_t>(piece) * stride, path_.points.size() - 1));
   ++counters_.map_hits;
   spdlog::info("frontend: map blocks path {} at sample {} ({:.2f}, {:.2f}, {:.2f})", path_id_, k,
                path_.points[static_cast<size_t>(k)].p.x(), path_.points[static_cast<size_t>(k)].p.y(),
@@ -299,6 +372,11 @@ void FrontendComponent::on_tick() {
   in.new_goal = pending_goal_;
   in.force_valid = force_pending_;
   in.force = force_;
+  in.nominal_valid = nominal_pending_;
+  in.nominal_force = nominal_force_;
+  in.residual_bound = residual_bound_;
+  in.force_refused = force_refusal_.has_value();
+  if (force_refusal_) in.force_refusal = *force_refusal_;
   in.path_hit_by_map = map_hits_path(now);
   in.nmpc_replan_request = nmpc_replan_request_;
   in.nmpc_consecutive_failures = nmpc_failures_;
@@ -309,6 +387,8 @@ void FrontendComponent::on_tick() {
     in.tracking_error = (position_at(path_, now) - in.prediction_now.p).norm();
   pending_goal_.reset();
   force_pending_ = false;
+  nominal_pending_ = false;
+  force_refusal_.reset();
   nmpc_replan_request_ = false;
   nmpc_failures_ = 0;
 
@@ -325,7 +405,8 @@ void FrontendComponent::run_search(const PlanRequest& request, TimeNs now) {
   SearchProblem problem = request.problem;
   problem.goal_v = Eigen::Vector3d::Zero();
   problem.start_yaw = request.replan && !path_.points.empty() ? yaw_at(path_, now) : odometry_yaw_;
-  const CollisionChecker& checker = checker_ ? *checker_ : empty_world_;
+  const CollisionChecker& checker = fenced_ ? static_cast<const CollisionChecker&>(*fenced_)
+                                            : static_cast<const CollisionChecker&>(fenced_empty_world_);
   last_summary_ = astar_.search(problem, checker, &result_);
   map_unchecked_ = false;  // the new path is planned on the newest map
   ++counters_.searches;

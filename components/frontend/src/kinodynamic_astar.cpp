@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "gust/frontend/clearance.hpp"
 #include "gust/frontend/double_integrator.hpp"
 
 namespace gust::frontend {
@@ -309,8 +310,12 @@ bool KinodynamicAstar::activate_guide(const CollisionChecker& checker) {
 bool KinodynamicAstar::primitive_free(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
                                       const Eigen::Vector3d& a, double duration,
                                       const CollisionChecker& checker) {
-  const int n = std::max(
+  int n = std::max(
       1, static_cast<int>(std::ceil(options_.collision_substeps * duration / options_.tau - 1e-9)));
+  // A start faster than max_vel: keep the step between checks within search_step_bound()
+  // (clearance.hpp); |v(t)| is convex in t, so its ends bound it.
+  const double speed = std::max(v.norm(), (v + duration * a).norm());
+  n = std::max(n, static_cast<int>(std::ceil(speed * duration / search_step_bound(options_) - 1e-9)));
   // The end first (a primitive into an obstacle usually fails there), then the middle,
   // then the rest by stride: a blocked primitive is found after few checks.
   unsure_.clear();
@@ -497,15 +502,18 @@ SearchSummary KinodynamicAstar::search(const SearchProblem& problem,
   // map window usually does not even contain it).
   if (!far && !checker.is_free(goal, radius)) {
     bool found = false;
+    // Only on the vehicle's side of the obstacle (the half-space facing the start): the
+    // nearest free point on the far side is behind the obstacle, not where the user meant.
+    const Eigen::Vector3d toward = problem.start_p - problem.goal_p;
     for (const Eigen::Vector3d& o : goal_offsets_)
-      if (checker.is_free(problem.goal_p + o, radius)) {
+      if (o.dot(toward) > 0.0 && checker.is_free(problem.goal_p + o, radius)) {
         goal = problem.goal_p + o;
         found = true;
         break;
       }
     if (!found)
       return finish(SearchStatus::kGoalInCollision,
-                    "goal " + vec_str(problem.goal_p) + " occupied and no free point within " +
+                    "goal " + vec_str(problem.goal_p) + " occupied and no free point on the vehicle's side within " +
                         num_str(options_.goal_search_radius) + " m");
     sum.goal_substituted = true;
     sum.goal_used = goal;

@@ -61,6 +61,10 @@ std::optional<Issue> first_issue(const ReplanOptions& o) {
     return bad("hold_retry_s", o.hold_retry_s, "> 0 s");
   if (!(fin(o.min_replan_interval_s) && o.min_replan_interval_s >= 0))
     return bad("min_replan_interval_s", o.min_replan_interval_s, ">= 0 s");
+  if (!(fin(o.min_force_replan_interval_s) && o.min_force_replan_interval_s >= 0))
+    return bad("min_force_replan_interval_s", o.min_force_replan_interval_s, ">= 0 s");
+  if (!(fin(o.stall_replan_s) && o.stall_replan_s > 0))
+    return bad("stall_replan_s", o.stall_replan_s, "> 0 s");
   if (o.map_check_stride < 1) return bad("map_check_stride", o.map_check_stride, ">= 1");
   if (!(fin(o.map_check_rate_hz) && o.map_check_rate_hz > 0))
     return bad("map_check_rate_hz", o.map_check_rate_hz, "> 0 Hz");
@@ -96,6 +100,9 @@ ReplanOptions ReplanOptions::load(const ConfigNode& node) {
   o.max_plan_failures = node.get<int>("max_plan_failures", o.max_plan_failures);
   o.hold_retry_s = node.get<double>("hold_retry_s", o.hold_retry_s);
   o.min_replan_interval_s = node.get<double>("min_replan_interval_s", o.min_replan_interval_s);
+  o.min_force_replan_interval_s =
+      node.get<double>("min_force_replan_interval_s", o.min_force_replan_interval_s);
+  o.stall_replan_s = node.get<double>("stall_replan_s", o.stall_replan_s);
   o.map_check_stride = node.get<int>("map_check_stride", o.map_check_stride);
   o.map_check_rate_hz = node.get<double>("map_check_rate_hz", o.map_check_rate_hz);
   if (const auto bad = first_issue(o)) node.fail(bad->key, bad->message);
@@ -130,6 +137,9 @@ const char* to_string(TransitionReason r) {
     case TransitionReason::kPathConsumed: return "path_consumed";
     case TransitionReason::kGoalReached: return "goal_reached";
     case TransitionReason::kHoldRetry: return "hold_retry";
+    case TransitionReason::kForceImplausible: return "force_implausible";
+    case TransitionReason::kStalled: return "stalled";
+    case TransitionReason::kGoalRefused: return "goal_refused";
   }
   return "unknown";
 }
@@ -215,13 +225,35 @@ std::optional<Transition> ReplanStateMachine::check_execute(const PlannerInputs&
   if (replanned_before_ && to_sec(now - last_replan_at_) < options_.min_replan_interval_s)
     return std::nullopt;
   unsafe_trigger_ = false;
-  int axis = 0;
-  const double df = max_axis_diff(accepted_force_, path_force_, &axis);
-  if (df > options_.force_replan_threshold)
-    return go(PlannerState::kReplan, TransitionReason::kForceChanged,
-              "force changed by " + num(df) + " m/s^2 on " + axis_name(axis) + " (> " +
-                  num(options_.force_replan_threshold) + ")",
-              now);
+  // Force: beyond the residual bound on some axis (inside it the NMPC's reachable set
+  // covers the change), at most once per min_force_replan_interval_s.
+  const bool force_interval_ok =
+      !force_replanned_before_ ||
+      to_sec(now - last_force_replan_at_) >= options_.min_force_replan_interval_s;
+  if (force_interval_ok) {
+    int axis = -1;
+    double excess = 0.0, change = 0.0, bound = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double d = std::abs(accepted_force_[a] - path_force_[a]);
+      const double b = std::max(options_.force_replan_threshold, residual_bound_[a]);
+      if (d > b && d - b > excess) {
+        excess = d - b;
+        axis = a;
+        change = d;
+        bound = b;
+      }
+    }
+    if (axis >= 0) {
+      last_force_replan_at_ = now;
+      force_replanned_before_ = true;
+      return go(PlannerState::kReplan, TransitionReason::kForceChanged,
+                "force changed by " + num(change) + " m/s^2 on " + axis_name(axis) + " (> " +
+                    num(bound) + ", max of force_replan_threshold " +
+                    num(options_.force_replan_threshold) + " and the residual bound " +
+                    num(residual_bound_[axis]) + ")",
+                now);
+    }
+  }
   if (in.nmpc_replan_request)
     return go(PlannerState::kReplan, TransitionReason::kNmpcReplanRequest,
               "NMPC asked for a replan" + (in.nmpc_reason.empty() ? "" : ": " + in.nmpc_reason),
@@ -245,6 +277,31 @@ std::optional<Transition> ReplanStateMachine::check_execute(const PlannerInputs&
                     num(end_gap) + " m from the goal",
                 now);
   }
+  // Stalled: a goal-reaching path flown out (or its end near) and the goal still not reached.
+  if (has_path_ && goal_) {
+    const Eigen::Vector3d here =
+        in.prediction_valid && in.prediction_now.p.allFinite() ? in.prediction_now.p : in.odometry.p;
+    const bool ended = to_sec(now - path_start_) >= path_duration_;
+    const double tol = goal_->tolerance > 0 ? goal_->tolerance : options_.goal_tolerance;
+    const bool to_goal = (path_end_ - goal_->position).norm() <= tol;
+    if (to_goal && ended) {
+      if (!stalling_) {
+        stalling_ = true;
+        stall_since_ = now;
+      } else if (to_sec(now - stall_since_) >= options_.stall_replan_s) {
+        const double left = here.allFinite() ? (here - goal_->position).norm() : -1.0;
+        const double stalled = to_sec(now - stall_since_);
+        stalling_ = false;
+        return go(PlannerState::kReplan, TransitionReason::kStalled,
+                  "goal " + std::to_string(goal_->id) + " not reached " + num(stalled) +
+                      " s after the path ended: vehicle " +
+                      num(left) + " m from it (tolerance " + num(tol) + ")",
+                  now);
+      }
+    } else {
+      stalling_ = false;
+    }
+  }
   return std::nullopt;
 }
 
@@ -262,7 +319,12 @@ StepOutput ReplanStateMachine::step(const PlannerInputs& in) {
       force_jump = jump > options_.force_jump_stop;
     }
     last_raw_force_ = in.force;
-    accepted_force_ = dead_band_.apply(in.force);
+  }
+  // The nominal (not the raw estimate) is what plans use.
+  if (in.nominal_valid && in.nominal_force.allFinite() && in.residual_bound.allFinite() &&
+      (in.residual_bound.array() >= 0).all()) {
+    accepted_force_ = dead_band_.apply(in.nominal_force);
+    residual_bound_ = in.residual_bound;
     status_.accepted_force = accepted_force_;
   }
 
@@ -281,6 +343,12 @@ StepOutput ReplanStateMachine::step(const PlannerInputs& in) {
                num(goal_->position.y()) + ", " + num(goal_->position.z()) + ")",
            now);
     plan_failures_ = 0;  // a new goal gets the full retry budget
+  } else if (state_ == PlannerState::kHold && in.force_refused) {
+    entered_at_ = now;  // stay stopped: the hold retry waits for plausible estimates
+  } else if (active && in.force_refused) {
+    // Implausible estimate: the force model is not trustworthy. Stop.
+    t = go(PlannerState::kHold, TransitionReason::kForceImplausible,
+           "external_force refused: " + in.force_refusal, now);
   } else if (active && force_jump) {
     t = go(PlannerState::kHold, TransitionReason::kForceJump,
            "force estimate jumped by " + num(jump) + " m/s^2 on " + axis_name(jump_axis) + " (> " +
@@ -342,6 +410,7 @@ StepOutput ReplanStateMachine::report(TimeNs now, const SearchSummary& summary,
       path_duration_ = result.duration();
       path_end_ = result.sample(path_duration_).p;
       path_force_ = result.nominal_force;
+      stalling_ = false;
       plan_failures_ = 0;
       ++status_.path_id;
       if (was_replan) ++status_.replans;
@@ -362,6 +431,23 @@ StepOutput ReplanStateMachine::report(TimeNs now, const SearchSummary& summary,
                             now);
     }
   }
+  out.state = state_;
+  out.hold = state_ == PlannerState::kHold;
+  return out;
+}
+
+StepOutput ReplanStateMachine::refuse_goal(TimeNs now, uint32_t goal_id, const std::string& why) {
+  StepOutput out;
+  const bool idle = state_ == PlannerState::kWaitGoal || state_ == PlannerState::kDone;
+  goal_.reset();
+  has_path_ = false;
+  stalling_ = false;
+  awaiting_report_ = false;
+  unsafe_trigger_ = false;
+  status_.goal_id = goal_id;
+  out.transition = go(idle ? PlannerState::kWaitGoal : PlannerState::kHold,
+                      TransitionReason::kGoalRefused,
+                      "goal " + std::to_string(goal_id) + " refused: " + why, now);
   out.state = state_;
   out.hold = state_ == PlannerState::kHold;
   return out;

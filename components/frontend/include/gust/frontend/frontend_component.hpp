@@ -2,19 +2,37 @@
 // ReplanStateMachine (REFERENCE.md §Front-end, §Replanning).
 //
 // Inputs
-//   goal (msg::Goal, latched): each valid goal is a new goal (PLAN, or REPLAN when moving).
-//     yaw / use_yaw are not used (the path's yaw follows its horizontal velocity).
-//   odometry (msg::Odometry, sensor): the newest sample with status OK or DEGRADED is the
-//     vehicle state (start of PLAN searches, goal-reached fallback). A tick without one
+//   goal (msg::Goal, latched): checked with gust::msgs::check_goal (dropped and counted
+//     otherwise), then against the geofence (`geofence`, geofence.hpp): a goal outside it is
+//     refused with a planner_status "goal_refused: goal <id> refused: ... outside the
+//     geofence ..." (ReplanStateMachine::refuse_goal: WAIT_GOAL when idle, else HOLD with a
+//     braking path and no goal). Each other goal is a new goal (PLAN, or REPLAN when
+//     moving). An occupied goal is moved only within search.goal_search_radius and only to
+//     the vehicle's side of the obstacle (kinodynamic_astar.hpp), else the search fails
+//     kGoalInCollision. yaw / use_yaw are not used (the path's yaw follows its horizontal
+//     velocity).
+//   odometry (msg::Odometry, sensor): checked with gust::msgs::check_odometry (finite, unit
+//     quaternion, speeds / rates in limits; refused and counted otherwise); the newest
+//     sample with status OK or DEGRADED is the vehicle state (start of PLAN searches, goal-reached fallback). A tick without one
 //     received within `odometry_timeout_s` (receive time, bus clock), or, with
 //     `require_map`, before the first map, does nothing (a goal waits).
-//   external_force (msg::ExternalForce, command): only estimates with valid = true and
-//     status OK / DEGRADED are used; the state machine applies the per-axis dead band
-//     (replan.force_dead_band), the replan bound (replan.force_replan_threshold) and the
-//     jump stop (replan.force_jump_stop). The newest estimate per tick counts.
+//   external_force (msg::ExternalForce, command): checked with
+//     gust::msgs::check_external_force against `force_envelope` (m/s^2, default 9.81 =
+//     2 g max thrust - g): an estimate outside (e.g. 1e6 m/s^2 marked valid) is refused,
+//     counted (rejected_forces), warned about and reported: an active planner goes HOLD
+//     (force_implausible, the reason quoted); it is never planned with. Then only estimates
+//     with valid = true and status OK / DEGRADED are used: the raw force feeds the jump stop
+//     (replan.force_jump_stop); estimates the gust::msgs::ForceGate refuses (a jump beyond
+//     their own uncertainty, not yet confirmed) are counted (gated_forces) and not used for
+//     the nominal; of the rest, those with nominal_valid give the nominal force and
+//     residual bound the state machine plans with (others counted, forces_without_nominal).
+//     The newest estimate per tick counts.
 //   occupancy_map (msg::OccupancyMap, latched): decoded into an OccupancyView (policy
-//     `map_policy`) and an InflatedViewChecker for search.inflation_radius. A map that
-//     does not parse is dropped and counted; the previous view stays in use.
+//     `map_policy`) and an InflatedViewChecker for the check radius: search.inflation_radius,
+//     raised to search_check_radius() (clearance.hpp: the corridor's
+//     `corridor_inflation_radius`, the map's voxel, the sub-step spacing, the force
+//     envelope) when that is larger, so a path the front-end accepts always gets a corridor.
+//     A map that does not parse is dropped and counted; the previous view stays in use.
 //   nmpc_status (msg::NmpcStatus, command): replan_request and consecutive_failures,
 //     taken only when the status is about the latest published path (path_id), so a
 //     request about a superseded path does not trigger again.
@@ -35,7 +53,10 @@
 //     the last search time.
 // Rates: one tick every 1 / `tick_rate_hz` (20 Hz default) runs the state machine; a
 //   search it asks for runs inline in that tick. The path is checked against a new map at
-//   most replan.map_check_rate_hz, on every replan.map_check_stride-th sample ahead.
+//   most replan.map_check_rate_hz, from the sample at now on: every
+//   replan.map_check_stride-th sample and, between them, points along the polyline at most
+//   max_check_spacing() apart (clearance.hpp), so the check refuses every path the
+//   corridor's seed check would.
 // Time budget: one search is capped at search.time_budget_ms (50 ms default, one tick at
 //   20 Hz) of wall time; building the checker for a new map costs ~ occupied voxels x
 //   the ball's voxels (a few ms for a 12 x 12 x 6 m window at 0.1 m).
@@ -53,11 +74,13 @@
 #include "gust/core/config.hpp"
 #include "gust/core/log.hpp"
 #include "gust/frontend/frontend_config.hpp"
+#include "gust/frontend/geofence.hpp"
 #include "gust/frontend/kinodynamic_astar.hpp"
 #include "gust/frontend/replan_state_machine.hpp"
 #include "gust/frontend/search_result.hpp"
 #include "gust/mapping/occupancy_view.hpp"
 #include "gust/msgs/messages.hpp"
+#include "gust/msgs/validate.hpp"
 
 namespace gust::frontend {
 
@@ -76,6 +99,16 @@ struct FrontendComponentConfig {
   // false: external_force is ignored and the search plans with zero nominal force (the
   // force-unaware baseline of the paper's Table II). `use_force_estimate`.
   bool use_force_estimate = true;
+  // m/s^2, per world axis: the physical envelope of an external force estimate
+  // (gust::msgs::envelope_from_thrust of the vehicle's 2 g max thrust: 9.81). Larger
+  // estimates are faults. `force_envelope`, in (0, 100].
+  double force_envelope = 9.81;
+  // m, the corridor's polytope.inflation_radius (config/corridor.yaml): the clearance rule
+  // (clearance.hpp) keeps every accepted path coverable by the corridor. Keep both equal.
+  // `corridor_inflation_radius`, in [0, 5].
+  double corridor_inflation_radius = 0.3;
+  // Section `geofence` (geofence.hpp): default +-1e4 m on every axis.
+  Geofence geofence;
 
   // Empty when valid, else "field = value: must be rule" (frontend.validate() included).
   std::string validate() const;
@@ -87,11 +120,14 @@ struct FrontendComponentConfig {
 
 // Messages dropped or not used, per input.
 struct FrontendCounters {
-  uint64_t rejected_goals = 0;        // non-finite position / tolerance, negative tolerance
-  uint64_t rejected_odometry = 0;     // non-finite fields
+  uint64_t rejected_goals = 0;        // check_goal failed (non-finite, negative tolerance)
+  uint64_t refused_goals = 0;         // outside the geofence (reported in planner_status)
+  uint64_t rejected_odometry = 0;     // check_odometry failed (non-unit quaternion, ...)
   uint64_t unusable_odometry = 0;     // status INITIALIZING / INVALID
-  uint64_t rejected_forces = 0;       // non-finite force
+  uint64_t rejected_forces = 0;       // check_external_force failed (envelope, non-finite)
   uint64_t unusable_forces = 0;       // valid = false or status not OK / DEGRADED
+  uint64_t gated_forces = 0;          // refused by the ForceGate (unconfirmed jump)
+  uint64_t forces_without_nominal = 0;  // usable, but nominal_valid = false
   uint64_t rejected_maps = 0;         // parse failure (previous view kept)
   uint64_t rejected_nmpc_status = 0;  // non-finite tracking error
   uint64_t rejected_predictions = 0;  // < 2 stages, non-increasing times, non-finite
@@ -116,6 +152,8 @@ class FrontendComponent {
   const SampledPath& current_path() const { return path_; }
   const SearchSummary& last_search() const { return last_summary_; }
   const FrontendComponentConfig& config() const { return config_; }
+  // m, the radius the search and the map check use on the current map (clearance.hpp).
+  double check_radius() const { return astar_.options().inflation_radius; }
 
  private:
   void on_goal(const msg::Goal& m);
@@ -145,7 +183,10 @@ class FrontendComponent {
   // Map: the view and the checker that points into it, replaced together.
   std::unique_ptr<mapping::OccupancyView> view_;
   std::unique_ptr<CollisionChecker> checker_;
+  std::unique_ptr<FencedChecker> fenced_;  // checker_ inside the geofence
   AnalyticCollisionChecker empty_world_;  // require_map = false and no map yet
+  FencedChecker fenced_empty_world_{empty_world_, config_.geofence};
+  double map_check_spacing_ = 0.0;         // m, between map-check points (clearance.hpp)
   bool map_unchecked_ = false;            // a map arrived since the last path check
   TimeNs last_map_check_ = 0;
   bool map_checked_before_ = false;
@@ -158,6 +199,11 @@ class FrontendComponent {
   double odometry_yaw_ = 0.0;
   bool force_pending_ = false;
   Eigen::Vector3d force_ = Eigen::Vector3d::Zero();
+  bool nominal_pending_ = false;
+  Eigen::Vector3d nominal_force_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d residual_bound_ = Eigen::Vector3d::Zero();
+  std::optional<std::string> force_refusal_;  // an implausible estimate since the last tick
+  msgs::ForceGate force_gate_;
   bool nmpc_replan_request_ = false;
   uint32_t nmpc_failures_ = 0;
   std::string nmpc_reason_;

@@ -31,9 +31,16 @@
 //    below min(horizon, 1 m). A goal beyond it is "far": the first node popped at least
 //    that far from the start and closer to the goal than the start ends the search with
 //    a partial path (usable, flagged kPartial);
-//  - failures: start in collision, goal in collision with no free point within
-//    goal_search_radius (an occupied goal is otherwise replaced by the nearest free lattice
-//    point and reported), open list exhausted (no path), time budget or max expansions.
+//  - failures: start in collision, goal in collision with no free point on the vehicle's
+//    side within goal_search_radius (an occupied goal is otherwise replaced by the nearest
+//    free lattice point in the half-space facing the start, (q - goal) . (start - goal) > 0,
+//    and reported: never by a point behind the obstacle), open list exhausted (no path),
+//    time budget or max expansions.
+// Clearance: every primitive is checked at points at most search_step_bound() apart
+// (clearance.hpp), also from a start faster than max_vel (such primitives get more
+// sub-steps), so the front-end's radius rule against the corridor holds.
+// Geofence: the component searches through a FencedChecker (geofence.hpp): nothing outside
+// the fence is free, and the horizon is clipped to it.
 //    Failures return an empty path and say why in the summary; nothing throws.
 // The first expansion applies the start's current input a_start - b for init_durations
 // fractions of tau (so an acceleration-continuous start is available) and the regular

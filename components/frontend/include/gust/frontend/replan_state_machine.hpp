@@ -6,6 +6,8 @@
 //   WAIT_GOAL --goal--> PLAN --path--> EXECUTE --trigger--> REPLAN --path--> EXECUTE
 //   EXECUTE / REPLAN --goal reached--> DONE;  any active state --stop condition--> HOLD
 //   HOLD --hold_retry_s / new goal--> PLAN;  DONE --new goal--> PLAN
+//   refuse_goal(): WAIT_GOAL / DONE --> WAIT_GOAL; PLAN / EXECUTE / REPLAN / HOLD --> HOLD
+//     without a goal (the vehicle brakes and waits for the next goal; nothing retries)
 //
 // Protocol, once per tick:
 //   StepOutput out = fsm.step(inputs);
@@ -24,20 +26,28 @@
 //  - new goal; the newest map hits the path ahead (`path_hit_by_map`, see
 //    first_blocked_sample()); more than max_nmpc_failures consecutive NMPC failures:
 //    immediate.
-//  - the accepted force moved by more than force_replan_threshold on an axis from the
-//    force the current path assumed; NMPC replan_request; tracking error above
+//  - the accepted force moved, on some axis i, by more than
+//    max(force_replan_threshold, residual_bound_i) from the force the current path assumed
+//    (a change inside the published residual bound is covered by the NMPC's reachable set),
+//    at most one such replan per min_force_replan_interval_s; NMPC replan_request; tracking error above
 //    tracking_replan_distance; more than consumed_fraction of a path consumed while its end
-//    is farther than consumed_end_goal_distance from the goal (partial paths): at most one
-//    per min_replan_interval_s.
+//    is farther than consumed_end_goal_distance from the goal (partial paths); stalled: the
+//    current path reaches the goal, its end time has passed and the goal is still not
+//    reached stall_replan_s later (kStalled; Table II's timeouts): at most one per
+//    min_replan_interval_s.
 // Stop conditions (-> HOLD): a force estimate jumping by more than force_jump_stop on an
-// axis from the previous one; odometry farther than odometry_stop_distance from the NMPC
+// axis from the previous one (the raw estimate, not the nominal); an implausible estimate
+// (PlannerInputs::force_refused: outside the physical envelope, the component's
+// gust::msgs::check_external_force; in HOLD it restarts the hold_retry_s wait); odometry farther than odometry_stop_distance from the NMPC
 // prediction; max_plan_failures consecutive failed searches; a failed replan after the
 // path was hit by the map or the NMPC failed (the old path is not safe to keep).
 //
-// Accepted force: each valid estimate passed through a per-axis dead band with hysteresis
-// (an axis turns on at |F_i| >= force_dead_band and off below force_dead_band -
+// Accepted force: the estimator's NOMINAL force (ExternalForce.nominal_force, a robust
+// median), when nominal_valid, passed through a per-axis dead band with hysteresis (an axis
+// turns on at |F_i| >= force_dead_band and off below force_dead_band -
 // force_dead_band_hysteresis) so estimator noise around zero or around the band edge does
-// not trigger replans. Searches use the accepted force as the nominal force.
+// not trigger replans. Estimates without nominal_valid leave it unchanged. Searches use the
+// accepted force as the nominal force.
 //
 // Start state of a search: PLAN starts from odometry (the vehicle holds or hovers; input
 // zero, so start_a = the accepted force); REPLAN starts from the NMPC's predicted state at
@@ -81,6 +91,13 @@ struct ReplanOptions {
   int max_plan_failures = 3;       // consecutive failed searches before HOLD; >= 1
   double hold_retry_s = 1.0;       // s in HOLD before planning again; > 0
   double min_replan_interval_s = 0.2;  // s between soft-triggered replans; >= 0
+  // s between force-triggered replans (kForceChanged), on top of min_replan_interval_s:
+  // unsteady wind moves the nominal often, each replan costs a search and a new corridor.
+  // Key `min_force_replan_interval_s`, >= 0.
+  double min_force_replan_interval_s = 2.0;
+  // s the goal may stay unreached after the current (goal-reaching) path ended before a
+  // replan (kStalled). Key `stall_replan_s`, > 0.
+  double stall_replan_s = 2.0;
   // The component checks the path against each new map (at most map_check_rate_hz) on
   // every map_check_stride-th sample ahead of now (first_blocked_sample()).
   int map_check_stride = 5;         // key `map_check_stride`, >= 1
@@ -110,6 +127,9 @@ enum class TransitionReason : uint8_t {
   kPathConsumed,       // partial path mostly flown, its end still far from the goal
   kGoalReached,        // predicted end within the goal tolerance
   kHoldRetry,          // hold_retry_s elapsed in HOLD
+  kForceImplausible,   // an external_force estimate outside the physical envelope
+  kStalled,            // the path ended, the goal not reached for stall_replan_s
+  kGoalRefused,        // refuse_goal(): outside the geofence, or otherwise unusable
 };
 const char* to_string(TransitionReason r);
 
@@ -133,6 +153,16 @@ struct PlannerInputs {
 
   bool force_valid = false;  // a new valid external_force estimate this tick
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  // m/s^2, world, mass-normalised (raw)
+  // The estimate's statistics (ExternalForce.nominal_force / residual_bound), used only when
+  // nominal_valid: the accepted force follows the nominal, a change inside residual_bound
+  // does not replan.
+  bool nominal_valid = false;
+  Eigen::Vector3d nominal_force = Eigen::Vector3d::Zero();   // m/s^2, world
+  Eigen::Vector3d residual_bound = Eigen::Vector3d::Zero();  // m/s^2, world, per axis, >= 0
+  // An estimate this tick was refused as implausible (never planned with); the reason is
+  // quoted in the transition (HOLD from an active state).
+  bool force_refused = false;
+  std::string force_refusal;
 
   bool path_hit_by_map = false;  // the newest map blocks the current path ahead of now
 
@@ -195,6 +225,11 @@ class ReplanStateMachine {
   // Outcome of the search asked for by the last step's PlanRequest. Ignored (no
   // transition) when no request is outstanding.
   StepOutput report(TimeNs now, const SearchSummary& summary, const SearchResult& result);
+  // A goal the component refuses (e.g. outside the geofence): the status names its id and
+  // `why`. Idle (WAIT_GOAL / DONE): WAIT_GOAL. Otherwise HOLD with no goal: the current
+  // mission ends (the component publishes the braking path), nothing retries until a new
+  // goal. Never throws.
+  StepOutput refuse_goal(TimeNs now, uint32_t goal_id, const std::string& why);
 
   PlannerState state() const { return state_; }
   const PlannerStatusView& status() const { return status_; }
@@ -221,6 +256,11 @@ class ReplanStateMachine {
   TimeNs entered_at_ = 0;         // time of the last transition
   TimeNs last_replan_at_ = 0;
   bool replanned_before_ = false;
+  TimeNs last_force_replan_at_ = 0;
+  bool force_replanned_before_ = false;
+  Eigen::Vector3d residual_bound_ = Eigen::Vector3d::Zero();  // latest valid one
+  bool stalling_ = false;       // the stall condition holds since stall_since_
+  TimeNs stall_since_ = 0;
   // Current path.
   bool has_path_ = false;
   TimeNs path_start_ = 0;

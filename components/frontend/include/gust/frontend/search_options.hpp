@@ -56,7 +56,9 @@ struct SearchOptions {
   // step tau / collision_substeps). Key `collision_substeps`, in [1, 200].
   int collision_substeps = 15;
   // m, the body's radius: every checked point must be this far from obstacles. Default:
-  // the released sim vehicle's 0.27 m, rounded up. Between checks the path keeps at least
+  // the released sim vehicle's 0.27 m, rounded up. The component raises it per map to
+  // search_check_radius() (clearance.hpp) when the corridor's radius needs more (never with
+  // the shipped values). Between checks the path keeps at least
   // inflation_radius - sqrt(3) max_vel tau / (2 collision_substeps) (0.242 m by default:
   // half the longest step between two checked points). Key `inflation_radius`, in [0, 5].
   double inflation_radius = 0.3;
@@ -64,7 +66,9 @@ struct SearchOptions {
   // Key `shot_distance`, > 0.
   double shot_distance = 3.0;
   // m, an occupied goal is replaced by the nearest free point within this distance
-  // (lattice of position_resolution). 0 disables. Key `goal_search_radius`, in [0, 3].
+  // (lattice of position_resolution) on the vehicle's side of the obstacle (the half-space
+  // facing the start); none there: kGoalInCollision. 0 disables. Key `goal_search_radius`,
+  // in [0, 3].
   double goal_search_radius = 1.0;
   // m/s, below this horizontal speed the sampled yaw holds the previous one. Key
   // `yaw_min_speed`, >= 0.
