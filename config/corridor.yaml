@@ -8,7 +8,8 @@ grid_cell: 0.5            # m, bucket size of the obstacle point grid
 require_map: true         # no corridor before the first occupancy_map (never from the boxes alone)
 polytope:
   box_half_extent: [2.0, 2.0, 1.0]  # m, local box around the seed (points cropped to it)
-  inflation_radius: 0.3   # m, vehicle radius: obstacles keep this distance from every polytope
+  inflation_radius: 0.12  # m, obstacles keep this distance from every polytope: the voxel's half diagonal
+                          # (0.087 at 0.1 m) + depth noise; the NMPC keeps the body (+ reachable set) inside
   max_halfspaces: 30      # box faces included
   metric: inertia         # inertia | mvie: ellipsoid that steers each separation round
   inertia_powers: [0.75, 0.5, 1.0]  # inertia: semi-axis powers, the next one on a stall

@@ -10,7 +10,7 @@ hold_deceleration: 1.5        # m/s^2, braking of the HOLD path (fastest axis)
 hold_duration_s: 2.0          # s, at rest at the end of the HOLD path
 use_force_estimate: true      # false: plan with zero force (the force-unaware baseline)
 force_envelope: 9.81          # m/s^2 per axis: larger external_force estimates are faults (2 g thrust - g)
-corridor_inflation_radius: 0.3  # m, = corridor.yaml polytope.inflation_radius (clearance rule)
+corridor_inflation_radius: 0.12 # m, = corridor.yaml polytope.inflation_radius (clearance rule)
 geofence:                     # m, world: goals outside are refused, paths never leave it
   min: [-10000.0, -10000.0, -10000.0]   # effectively unbounded, but finite
   max: [10000.0, 10000.0, 10000.0]

@@ -157,7 +157,9 @@ CorridorFigures corridor_run(size_t points, uint64_t seed) {
   fo.lane_clearance = 0.8;
   const Forest forest = make_forest(fo);
   const PointGrid grid(forest.points, CorridorOptions{}.grid_cell);
-  CorridorBuilder builder{CorridorOptions{}};
+  CorridorOptions co;
+  co.polytope.inflation_radius = 0.3;  // as the rest of the bench (kBenchInflation)
+  CorridorBuilder builder{co};
   CorridorFigures f;
   f.ms = 1e300;
   Corridor c;
@@ -202,7 +204,12 @@ void write_dump(const std::string& dir, const std::string& tag, const std::vecto
 int main(int argc, char** argv) {
   std::string dump;
   int n_seeds = 200;
+  // The bench's inputs and the anchors' figures it is compared with (issue 21) use an
+  // inflation radius of 0.3 m, the corridor's default until the body was no longer
+  // counted twice (corridor and NMPC); keep it so the figures stay comparable.
+  constexpr double kBenchInflation = 0.3;
   PolytopeOptions fast;
+  fast.inflation_radius = kBenchInflation;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--dump" && i + 1 < argc) {
@@ -236,7 +243,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bad options: %s\n", err.c_str());
     return 2;
   }
-  const PolytopeOptions firi = PolytopeOptions::firi_reference(4);
+  PolytopeOptions firi = PolytopeOptions::firi_reference(4);
+  firi.inflation_radius = kBenchInflation;
   const size_t sizes[] = {64000, 128000, 268000};
   const char* tags[] = {"64k", "128k", "268k"};
   Figures all_fast, all_firi;

@@ -155,7 +155,7 @@ TEST(CorridorComponent, CoversAPathThroughFreeSpaceSafelyAndShippedConfigLoads) 
   auto root = ConfigNode::load_file(std::string(GUST_SOURCE_DIR) + "/config/corridor.yaml");
   const CorridorComponentConfig loaded = CorridorComponentConfig::load(root);
   root.finish();
-  EXPECT_DOUBLE_EQ(loaded.corridor.polytope.inflation_radius, 0.3);
+  EXPECT_DOUBLE_EQ(loaded.corridor.polytope.inflation_radius, 0.12);
 
   Fixture f;
   const msg::OccupancyMap map = make_map(forest(), 1);

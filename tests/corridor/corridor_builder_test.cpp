@@ -10,6 +10,18 @@
 namespace gust::corridor {
 namespace {
 
+// The geometry of these tests was laid out for an inflation radius of 0.3 m (the default
+// before the body stopped being counted in the corridor as well as in the NMPC).
+inline PolytopeOptions at_r03(PolytopeOptions o) {
+  o.inflation_radius = 0.3;
+  return o;
+}
+inline CorridorOptions at_r03(CorridorOptions o) {
+  o.polytope.inflation_radius = 0.3;
+  return o;
+}
+
+
 std::vector<Eigen::Vector3d> wavy_path(double step) {
   std::vector<Eigen::Vector3d> p;
   for (double x = 2.0; x <= 28.0 + 1e-9; x += step) p.emplace_back(x, 10.0 + 3.0 * std::sin(x / 4.0), 1.5 + 0.3 * std::sin(x / 3.0));
@@ -66,7 +78,7 @@ TEST(CorridorBuilder, CoversAForestLaneWithOverlappingSafePolytopes) {
   const auto path = wavy_path(0.1);
   const Forest forest = lane_forest(path, 3);
   ASSERT_GT(forest.points.size(), 50000u);
-  CorridorBuilder builder{CorridorOptions{}};
+  CorridorBuilder builder{at_r03(CorridorOptions{})};
   Corridor c;
   CorridorSummary s;
   ASSERT_TRUE(builder.build(path, forest.points, &c, &s)) << s.message;
@@ -86,8 +98,8 @@ TEST(CorridorBuilder, SparseSamplesAndThinReference) {
   const auto dense = wavy_path(0.1);
   const Forest forest = lane_forest(dense, 4);
   const auto sparse = wavy_path(1.7);
-  CorridorOptions o;
-  o.polytope = PolytopeOptions::firi_reference(2);
+  CorridorOptions o = at_r03(CorridorOptions{});
+  o.polytope = at_r03(PolytopeOptions::firi_reference(2));
   o.reuse_margin = 0.3;
   CorridorBuilder builder(o);
   Corridor c;
@@ -98,7 +110,7 @@ TEST(CorridorBuilder, SparseSamplesAndThinReference) {
 
 TEST(CorridorBuilder, SingleSampleAndRepeatedSamples) {
   const std::vector<Eigen::Vector3d> cloud = {{1, 1, 0}, {-1, 0.5, 0.2}};
-  CorridorBuilder builder{CorridorOptions{}};
+  CorridorBuilder builder{at_r03(CorridorOptions{})};
   Corridor c;
   CorridorSummary s;
   std::vector<Eigen::Vector3d> one = {{0, 0, 0}};
@@ -116,7 +128,7 @@ TEST(CorridorBuilder, SingleSampleAndRepeatedSamples) {
 TEST(CorridorBuilder, EmptyCloudIsOneBoxPerSeedLength) {
   std::vector<Eigen::Vector3d> line;
   for (int i = 0; i <= 100; ++i) line.emplace_back(0.1 * i, 0, 0);  // 10 m straight
-  CorridorBuilder builder{CorridorOptions{}};
+  CorridorBuilder builder{at_r03(CorridorOptions{})};
   Corridor c;
   CorridorSummary s;
   ASSERT_TRUE(builder.build(line, std::vector<Eigen::Vector3d>{}, &c, &s)) << s.message;
@@ -129,7 +141,7 @@ TEST(CorridorBuilder, PathThroughAnObstacleFailsNamingTheSample) {
   std::vector<Eigen::Vector3d> line;
   for (int i = 0; i <= 60; ++i) line.emplace_back(0.1 * i, 0, 0);
   const std::vector<Eigen::Vector3d> cloud = {{4.0, 0.1, 0.0}, {2, 3, 0}};
-  CorridorBuilder builder{CorridorOptions{}};
+  CorridorBuilder builder{at_r03(CorridorOptions{})};
   Corridor c;
   CorridorSummary s;
   EXPECT_FALSE(builder.build(line, cloud, &c, &s));
@@ -148,7 +160,7 @@ TEST(CorridorBuilder, PathThroughAnObstacleFailsNamingTheSample) {
 TEST(CorridorBuilder, BlockedPolytopeDetectionForMapChanges) {
   const auto path = wavy_path(0.1);
   const Forest forest = lane_forest(path, 5);
-  CorridorBuilder builder{CorridorOptions{}};
+  CorridorBuilder builder{at_r03(CorridorOptions{})};
   Corridor c;
   CorridorSummary s;
   ASSERT_TRUE(builder.build(path, forest.points, &c, &s)) << s.message;
@@ -193,7 +205,7 @@ TEST(CorridorBuilder, BlockedPolytopeDetectionForMapChanges) {
   EXPECT_EQ(first_blocked_polytope(c, probe, 0.3), -1);
 
   Eigen::Vector3d lo, hi;
-  ASSERT_TRUE(obstacle_region(path, CorridorOptions{}.polytope, &lo, &hi));
+  ASSERT_TRUE(obstacle_region(path, at_r03(CorridorOptions{}).polytope, &lo, &hi));
   EXPECT_NEAR(lo.x(), 2.0 - 2.0, 1e-9);
   EXPECT_NEAR(hi.x(), 28.0 + 2.0, 1e-6);
   for (const Polytope& Q : c.polytopes) {
@@ -202,11 +214,11 @@ TEST(CorridorBuilder, BlockedPolytopeDetectionForMapChanges) {
       EXPECT_TRUE((v.array() >= lo.array() - 1e-9).all() && (v.array() <= hi.array() + 1e-9).all());
     }
   }
-  EXPECT_FALSE(obstacle_region({}, CorridorOptions{}.polytope, &lo, &hi));
+  EXPECT_FALSE(obstacle_region({}, at_r03(CorridorOptions{}).polytope, &lo, &hi));
 }
 
 TEST(CorridorBuilder, InvalidInputsAndPolytopeLimit) {
-  CorridorBuilder builder{CorridorOptions{}};
+  CorridorBuilder builder{at_r03(CorridorOptions{})};
   Corridor c;
   CorridorSummary s;
   EXPECT_FALSE(builder.build({}, std::vector<Eigen::Vector3d>{}, &c, &s));
@@ -218,7 +230,7 @@ TEST(CorridorBuilder, InvalidInputsAndPolytopeLimit) {
   EXPECT_EQ(s.failed_sample, 1);
   EXPECT_NE(s.message.find("sample 1"), std::string::npos);
 
-  CorridorOptions o;
+  CorridorOptions o = at_r03(CorridorOptions{});
   o.max_polytopes = 2;
   CorridorBuilder limited(o);
   std::vector<Eigen::Vector3d> line;

@@ -32,7 +32,7 @@ TEST(CorridorOptions, DefaultsAreValidAndMatchTheShippedFile) {
   const CorridorOptions d;
   EXPECT_EQ(o.polytope.box_half_extent, d.polytope.box_half_extent);
   EXPECT_EQ(o.polytope.box_half_extent, Eigen::Vector3d(2, 2, 1));
-  EXPECT_DOUBLE_EQ(o.polytope.inflation_radius, 0.3);
+  EXPECT_DOUBLE_EQ(o.polytope.inflation_radius, 0.12);
   EXPECT_EQ(o.polytope.max_halfspaces, 30);
   EXPECT_EQ(o.polytope.max_iterations, d.polytope.max_iterations);
   EXPECT_DOUBLE_EQ(o.polytope.convergence_tolerance, d.polytope.convergence_tolerance);

@@ -14,6 +14,18 @@
 namespace gust::corridor {
 namespace {
 
+// The geometry of these tests was laid out for an inflation radius of 0.3 m (the default
+// before the body stopped being counted in the corridor as well as in the NMPC).
+inline PolytopeOptions at_r03(PolytopeOptions o) {
+  o.inflation_radius = 0.3;
+  return o;
+}
+inline CorridorOptions at_r03(CorridorOptions o) {
+  o.polytope.inflation_radius = 0.3;
+  return o;
+}
+
+
 double seg_dist(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
   const double l2 = ab.squaredNorm();
@@ -46,7 +58,7 @@ std::vector<Eigen::Vector3d> random_cloud(int n, uint64_t seed, const Eigen::Vec
 }
 
 TEST(PolytopeBuilder, RandomCloudsAreExcludedAndSeedsContained) {
-  for (const auto& opt : {PolytopeOptions{}, PolytopeOptions::firi_reference(4)}) {
+  for (const auto& opt : {at_r03(PolytopeOptions{}), at_r03(PolytopeOptions::firi_reference(4))}) {
     PolytopeBuilder builder(opt);
     int built = 0;
     for (uint64_t seed = 1; seed <= 30; ++seed) {
@@ -75,7 +87,7 @@ TEST(PolytopeBuilder, RandomCloudsAreExcludedAndSeedsContained) {
 TEST(PolytopeBuilder, GridAndRawCloudGiveTheSamePolytope) {
   const auto cloud = random_cloud(3000, 9, {-10, -10, -3}, {10, 10, 3});
   const PointGrid grid(cloud, 0.5);
-  PolytopeBuilder builder{PolytopeOptions{}};
+  PolytopeBuilder builder{at_r03(PolytopeOptions{})};
   // A free seed: search a few.
   int compared = 0;
   for (int k = 0; k < 40 && compared < 5; ++k) {
@@ -96,7 +108,7 @@ TEST(PolytopeBuilder, GridAndRawCloudGiveTheSamePolytope) {
 }
 
 TEST(PolytopeBuilder, NoPointsGivesTheShrunkBox) {
-  PolytopeOptions o;
+  PolytopeOptions o = at_r03(PolytopeOptions{});
   o.final_mvie = true;
   o.mvie_tolerance = 1e-3;
   PolytopeBuilder builder(o);
@@ -116,7 +128,7 @@ TEST(PolytopeBuilder, NoPointsGivesTheShrunkBox) {
 }
 
 TEST(PolytopeBuilder, SeedInCollisionIsAClearError) {
-  PolytopeBuilder builder{PolytopeOptions{}};
+  PolytopeBuilder builder{at_r03(PolytopeOptions{})};
   std::vector<Eigen::Vector3d> cloud = {{0.5, 0.2, 0.0}, {3, 3, 0}};
   Polytope P;
   PolytopeSummary s;
@@ -140,7 +152,7 @@ TEST(PolytopeBuilder, SeedInCollisionIsAClearError) {
   // once shifted by r, so the normal is turned towards the seed (and the seed stays in).
   // One round (the start ellipsoid's metric), so the counted round is that one.
   cloud = {{1.2, 0.31, 0.0}, {-0.2, -0.31, 0.05}};
-  PolytopeOptions one_round;
+  PolytopeOptions one_round = at_r03(PolytopeOptions{});
   one_round.max_iterations = 1;
   PolytopeBuilder first{one_round};
   ASSERT_TRUE(first.build(cloud, {0, 0, 0}, {1, 0, 0}, &P, &s)) << s.message;
@@ -152,7 +164,7 @@ TEST(PolytopeBuilder, SeedInCollisionIsAClearError) {
 
 TEST(PolytopeBuilder, ZeroLengthSeedIsAPointSeed) {
   const auto cloud = random_cloud(300, 4, {-3, -3, -1.5}, {3, 3, 1.5});
-  PolytopeBuilder builder{PolytopeOptions{}};
+  PolytopeBuilder builder{at_r03(PolytopeOptions{})};
   int built = 0;
   for (int k = 0; k < 20; ++k) {
     const Eigen::Vector3d s(-1 + 0.1 * k, 0.05 * k, 0);
@@ -173,7 +185,7 @@ TEST(PolytopeBuilder, DuplicatePointsChangeNothing) {
   std::vector<Eigen::Vector3d> dup;
   for (const auto& p : cloud)
     for (int k = 0; k < 3; ++k) dup.push_back(p);
-  PolytopeBuilder builder{PolytopeOptions{}};
+  PolytopeBuilder builder{at_r03(PolytopeOptions{})};
   int compared = 0;
   for (int k = 0; k < 20; ++k) {
     const Eigen::Vector3d s(-1 + 0.2 * k, 0.1 * k - 1, 0), e = s + Eigen::Vector3d(1, 0, 0);
@@ -195,7 +207,7 @@ TEST(PolytopeBuilder, CoplanarWallGivesOnePlaneAtTheInflationRadius) {
   std::vector<Eigen::Vector3d> wall;
   for (int i = -40; i <= 40; ++i)
     for (int j = -20; j <= 20; ++j) wall.emplace_back(1.0, 0.1 * i, 0.1 * j);
-  PolytopeBuilder builder{PolytopeOptions{}};
+  PolytopeBuilder builder{at_r03(PolytopeOptions{})};
   Polytope P;
   PolytopeSummary s;
   ASSERT_TRUE(builder.build(wall, {0, -0.5, 0}, {0, 0.5, 0}, &P, &s)) << s.message;
@@ -207,7 +219,7 @@ TEST(PolytopeBuilder, CoplanarWallGivesOnePlaneAtTheInflationRadius) {
 }
 
 TEST(PolytopeBuilder, NonFiniteInputs) {
-  PolytopeBuilder builder{PolytopeOptions{}};
+  PolytopeBuilder builder{at_r03(PolytopeOptions{})};
   Polytope P;
   PolytopeSummary s;
   EXPECT_FALSE(builder.build(std::vector<Eigen::Vector3d>{}, {0, std::nan(""), 0}, {1, 0, 0}, &P, &s));
@@ -230,7 +242,7 @@ TEST(PolytopeBuilder, HalfspaceCapIsMetByShrinkingTheBox) {
     const Eigen::Vector3d d = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
     shell.push_back(Eigen::Vector3d(0.5, 0, 0) + (1.0 + 0.6 * std::abs(g(rng))) * d);
   }
-  PolytopeOptions o;
+  PolytopeOptions o = at_r03(PolytopeOptions{});
   o.max_halfspaces = 200;
   Polytope P;
   PolytopeSummary s;
@@ -282,7 +294,7 @@ TEST(PolytopeBuilder, FarFromTheOriginIsTheSamePolytopeTranslatedAndInsideTheBox
   const Eigen::Vector3d shift(5000.0, -3000.0, 250.0);
   std::vector<Eigen::Vector3d> moved;
   for (const auto& p : cloud) moved.push_back(p + shift);
-  PolytopeBuilder builder{PolytopeOptions{}};
+  PolytopeBuilder builder{at_r03(PolytopeOptions{})};
   int compared = 0;
   for (int k = 0; k < 20 && compared < 4; ++k) {
     const Eigen::Vector3d s(-1 + 0.15 * k, 0.1 * k - 1, 0), e = s + Eigen::Vector3d(0.9, 0.3, 0);
@@ -311,8 +323,8 @@ TEST(PolytopeBuilder, ForestSeedsDefaultVolumeAtLeastFiriFourIterations) {
   fo.target_points = 40000;
   const Forest forest = make_forest(fo);
   const PointGrid grid(forest.points, 0.5);
-  PolytopeBuilder fast{PolytopeOptions{}};
-  PolytopeBuilder firi{PolytopeOptions::firi_reference(4)};
+  PolytopeBuilder fast{at_r03(PolytopeOptions{})};
+  PolytopeBuilder firi{at_r03(PolytopeOptions::firi_reference(4))};
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   double v_fast = 0, v_firi = 0;
@@ -354,9 +366,9 @@ TEST(PolytopeBuilder, FormerLosersReachFiriFourVolumePerInput) {
       {13, 268000, {11.102957, 2.780505, 1.221119}, {11.806469, 3.475362, 1.370262}},    // was 0.861
       {12, 128000, {13.312584, 14.171689, 1.735606}, {12.546768, 13.559634, 1.538341}},  // was 0.878
   };
-  PolytopeBuilder fast{PolytopeOptions{}};
-  PolytopeBuilder firi{PolytopeOptions::firi_reference(4)};
-  PolytopeOptions old_default;
+  PolytopeBuilder fast{at_r03(PolytopeOptions{})};
+  PolytopeBuilder firi{at_r03(PolytopeOptions::firi_reference(4))};
+  PolytopeOptions old_default = at_r03(PolytopeOptions{});
   old_default.metric = SeparationMetric::kMvie;
   old_default.max_iterations = 3;
   old_default.convergence_tolerance = 0.02;
@@ -410,7 +422,7 @@ TEST(PolytopeBuilder, InertiaRoundsNeverLoseVolume) {
     double previous = 0.0;
     bool ok = true;
     for (int rounds = 1; rounds <= 8 && ok; ++rounds) {
-      PolytopeOptions o;
+      PolytopeOptions o = at_r03(PolytopeOptions{});
       o.max_iterations = rounds;
       o.convergence_tolerance = 0.0;
       PolytopeBuilder builder(o);

@@ -82,6 +82,13 @@ TrialResult run_trial_here(const TrialSpec& spec) {
   frontend_cfg.frontend.search.time_budget_ms = 60'000.0;
   nmpc_cfg.cycle_budget_ms = 1000.0;
   frontend_cfg.use_force_estimate = aware;
+  // One clearance rule: the front-end checks against the corridor it will get.
+  frontend_cfg.corridor_inflation_radius = corridor_cfg.corridor.polytope.inflation_radius;
+  // The geofence of the flying area, as a user sets it: the scenario's world box (leaving
+  // it counts as a collision) shrunk by 0.5 m, above the ground.
+  frontend_cfg.geofence.min = scenario.world.bounds_min + Eigen::Vector3d::Constant(0.5);
+  frontend_cfg.geofence.max = scenario.world.bounds_max - Eigen::Vector3d::Constant(0.5);
+  if (scenario.world.ground) frontend_cfg.geofence.min.z() = std::max(frontend_cfg.geofence.min.z(), 0.5);
   nmpc_cfg.use_force_estimate = aware;
   if (!aware) {
     // No reachable-set growth: the corridor holds the bare body ellipsoid.

@@ -16,6 +16,9 @@
 // and corridor + NMPC fly it. Success: no collision until the time limit and the
 // reference's end point reached; traj_time_s = reference start -> that arrival.
 //
+// The front-end's geofence is the scenario's world box shrunk by 0.5 m (above the ground):
+// the flying area a user would configure.
+//
 // Methods are config presets of the same code (the paper's Table II):
 //   proposed           everything on.
 //   unaware            the estimator still runs (odometry), but front-end and NMPC ignore

@@ -3,7 +3,7 @@
 //
 //   polytope:                       # PolytopeOptions::load(root.child("polytope"))
 //     box_half_extent: [2, 2, 1]    # m
-//     inflation_radius: 0.3         # m
+//     inflation_radius: 0.12        # m
 //     max_halfspaces: 30
 //     metric: inertia               # or "mvie" (classic FIRI)
 //     inertia_powers: [0.75, 0.5, 1.0]
@@ -57,9 +57,13 @@ struct PolytopeOptions {
   // inflation_radius (so the vehicle body stays where obstacles were looked at).
   // Key `box_half_extent`, each in [inflation_radius + 0.05, 50].
   Eigen::Vector3d box_half_extent{2.0, 2.0, 1.0};
-  // m, vehicle radius: every obstacle point keeps at least this Euclidean distance from
-  // the polytope. Key `inflation_radius`, in [0, 5].
-  double inflation_radius = 0.3;
+  // m: every obstacle point keeps at least this Euclidean distance from the polytope. The
+  // NMPC keeps the body ellipsoid grown by the disturbance's reachable set inside the
+  // polytope, so this is NOT the body radius (counting the body here too left no room in
+  // 1 m forest gaps): it covers what obstacle points miss of the obstacles, half a voxel's
+  // diagonal (0.087 m at 0.1 m) plus 3 sigma of the depth noise (0.03 m), rounded up.
+  // Key `inflation_radius`, in [0, 5].
+  double inflation_radius = 0.12;
   // Cap on halfspaces of the result, local-box faces included. Key `max_halfspaces`,
   // in [6, 200]. Exceeded only when safety needs it (summary.cap_exceeded).
   int max_halfspaces = 30;

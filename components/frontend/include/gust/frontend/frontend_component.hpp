@@ -106,7 +106,7 @@ struct FrontendComponentConfig {
   // m, the corridor's polytope.inflation_radius (config/corridor.yaml): the clearance rule
   // (clearance.hpp) keeps every accepted path coverable by the corridor. Keep both equal.
   // `corridor_inflation_radius`, in [0, 5].
-  double corridor_inflation_radius = 0.3;
+  double corridor_inflation_radius = 0.12;
   // Section `geofence` (geofence.hpp): default +-1e4 m on every axis.
   Geofence geofence;
 
