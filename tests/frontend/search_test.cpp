@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "forest_map.hpp"
+#include "gust/frontend/geofence.hpp"
 #include "gust/frontend/kinodynamic_astar.hpp"
 
 namespace gust::frontend {
@@ -232,6 +233,63 @@ TEST(KinodynamicAstar, OccupiedGoalIsReplacedByTheNearestFreePoint) {
   EXPECT_LT((path.sample(path.duration()).p - s.goal_used).norm(), 1e-9);
   EXPECT_EQ(path.goal, s.goal_used);
   EXPECT_NE(s.message.find("substitute"), std::string::npos) << s.message;
+}
+
+// Issue 20: a goal inside a wall moves to the wall's face toward the vehicle, never to the
+// (nearer) face behind it.
+TEST(KinodynamicAstar, OccupiedGoalMovesOnlyToTheVehiclesSide) {
+  KinodynamicAstar astar(SearchOptions{});
+  AnalyticCollisionChecker world;
+  world.add_box({3.9, -2, -1}, {4.3, 2, 3});
+  const Eigen::Vector3d goal(4.25, 0, 1);  // 0.35 m behind the far face's free space, 0.65 m in front
+  SearchResult path;
+  const auto s = astar.search(problem({0, 0, 1}, goal), world, &path);
+  ASSERT_EQ(s.status, SearchStatus::kSuccess) << s.brief();
+  EXPECT_TRUE(s.goal_substituted);
+  EXPECT_LT(s.goal_used.x(), 3.9 - 0.3 + 1e-9) << s.goal_used.transpose();
+  EXPECT_NEAR((s.goal_used - goal).norm(), 0.7, 0.06);
+  EXPECT_TRUE(world.is_free(s.goal_used, 0.3));
+  // From behind the wall, the same goal moves to the far face.
+  const auto back = astar.search(problem({8, 0, 1}, goal), world, &path);
+  ASSERT_EQ(back.status, SearchStatus::kSuccess) << back.brief();
+  EXPECT_GT(back.goal_used.x(), 4.3 + 0.3 - 1e-9);
+}
+
+// Issue 20: the planner never leaves the geofence, partial paths to a 1 km goal included,
+// even when the force would carry it out (drifting is free).
+TEST(KinodynamicAstar, PathsStayInsideTheGeofence) {
+  KinodynamicAstar astar(SearchOptions{});
+  AnalyticCollisionChecker empty;
+  Geofence fence;
+  fence.min = {-1, -0.6, 0.4};
+  fence.max = {2000, 0.6, 1.6};
+  const FencedChecker fenced(empty, fence);
+  SearchResult path;
+  const auto s = astar.search(problem({0, 0, 1}, {1000, 0, 1}, {0, 1.5, 0}), fenced, &path);
+  ASSERT_EQ(s.status, SearchStatus::kPartial) << s.brief();
+  for (double t = 0; t <= path.duration(); t += 0.005)
+    ASSERT_TRUE(fence.contains(path.sample(t).p)) << t << ": " << path.sample(t).p.transpose();
+  EXPECT_GT(path.sample(path.duration()).p.x(), 7.0);
+  // The fence is the known region (the horizon is clipped to it); outside is blocked.
+  Eigen::Vector3d lo, hi;
+  ASSERT_TRUE(fenced.known_region(&lo, &hi));
+  EXPECT_EQ(lo, fence.min);
+  EXPECT_FALSE(fenced.is_free({0, 0.7, 1}, 0.0));
+  EXPECT_EQ(fenced.quick_check({0, 0, 2}, 0.1), QuickCheck::kBlocked);
+}
+
+TEST(Geofence, ValidatesAndDescribes) {
+  Geofence g;
+  EXPECT_EQ(g.validate(), "");
+  EXPECT_TRUE(g.contains({9999, -9999, 0}));
+  EXPECT_FALSE(g.contains({1e5, 0, 0}));
+  EXPECT_FALSE(g.contains({std::nan(""), 0, 0}));
+  g.max = {1, -2e4, 1};
+  EXPECT_EQ(g.validate(), "geofence.max = (1, -20000, 1): must be > geofence.min (-10000, -10000, -10000) on every axis");
+  g = Geofence{};
+  g.min = {0, std::nan(""), 0};
+  EXPECT_EQ(g.validate().rfind("geofence.min = ", 0), 0u);
+  EXPECT_EQ(Geofence{}.describe(), "(-10000, -10000, -10000) .. (10000, 10000, 10000)");
 }
 
 TEST(KinodynamicAstar, GoalDeepInAnObstacleFails) {
