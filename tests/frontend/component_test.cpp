@@ -9,6 +9,7 @@
 
 #include "forest_map.hpp"
 #include "gust/core/lockstep_bus.hpp"
+#include "gust/frontend/clearance.hpp"
 #include "gust/frontend/frontend_component.hpp"
 
 namespace gust::frontend {
@@ -525,6 +526,49 @@ TEST_F(FencedFrontendOnBus, GoalOutsideTheGeofenceIsRefusedWithItsId) {
   EXPECT_EQ(statuses.back().reason().rfind("goal_refused: goal 7 refused", 0), 0u);
   EXPECT_FALSE(paths.back().reaches_goal());
   EXPECT_EQ(fe->counters().refused_goals, 2u);
+}
+
+// Table II (0, 2, 0) seed 3: the path is flown out, the vehicle stays short of the goal.
+TEST_F(FrontendOnBus, StalledShortOfTheGoalReplans) {
+  to_execute();
+  const double duration = to_sec(paths.back().samples().back().t_ns() - paths.back().samples().front().t_ns());
+  odom_p = kGoal - Eigen::Vector3d(0.4, 0.0, 0.0);
+  run(duration + 1.5);
+  EXPECT_EQ(paths.size(), 1u) << "not before stall_replan_s";
+  run(1.0);
+  ASSERT_GE(paths.size(), 2u);
+  bool stalled = false;
+  for (const auto& st : statuses)
+    if (st.reason().rfind("stalled: goal 3 not reached", 0) == 0) stalled = true;
+  EXPECT_TRUE(stalled) << statuses.back().reason();
+  EXPECT_LT((pos(paths.back().samples().front()) - odom_p).norm(), 1e-9);  // from where it stands
+}
+
+// The clearance rule raises the check radius when the sub-steps are too coarse for the
+// corridor's radius (clearance.hpp); the shipped options keep 0.3 m.
+TEST_F(FrontendOnBus, ShippedOptionsKeepTheConfiguredCheckRadius) {
+  map_pub.publish(one_tree_map());
+  run(0.1);
+  EXPECT_DOUBLE_EQ(fe->check_radius(), 0.3);
+}
+
+class CoarseFrontendOnBus : public FrontendOnBus {
+ protected:
+  void SetUp() override {
+    FrontendComponentConfig c;
+    c.frontend.search.collision_substeps = 4;  // 0.43 m between checks at 2 m/s per axis
+    start(c);
+  }
+};
+
+TEST_F(CoarseFrontendOnBus, CoarseSubstepsRaiseTheCheckRadius) {
+  EXPECT_DOUBLE_EQ(fe->check_radius(), 0.3);  // no map yet
+  to_execute();
+  const double expected = search_check_radius(fe->config().frontend.search, 0.3, 0.1, 9.81, 0.05);
+  EXPECT_GT(expected, 0.33);
+  EXPECT_DOUBLE_EQ(fe->check_radius(), expected);
+  // Between its coarse checks the path keeps the corridor's 0.3 m from voxel centres.
+  EXPECT_GT(clearance(paths.back(), kTree), 0.3 - 0.1);
 }
 
 TEST(FrontendComponentConfig, ShippedFileLoadsStrictlyWithTheDefaults) {
