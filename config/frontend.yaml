@@ -52,5 +52,5 @@ replan:
   min_replan_interval_s: 0.2  # s between soft-triggered replans
   min_force_replan_interval_s: 2.0  # s between force-triggered replans
   stall_replan_s: 2.0         # s after a goal-reaching path ended without reaching the goal -> replan
-  map_check_stride: 5         # check every 5th path sample against a new map (and the polyline between)
+  map_check_stride: 1         # check every path sample against a new map (and the polyline between)
   map_check_rate_hz: 20.0     # at most this often

@@ -338,7 +338,7 @@ bool FrontendComponent::map_hits_path(TimeNs now) {
   map_checked_before_ = true;
   last_map_check_ = now;
   // Every map_check_stride-th sample from now, and points between them at most
-  // map_check_spacing_ apart: the corridor's seed check sees the whole polyline.
+  // map_check_spacing_ apart: with stride 1, the polyline the corridor's seed check sees.
   std::vector<Eigen::Vector3d> pts;
   const size_t stride = static_cast<size_t>(config_.frontend.replan.map_check_stride);
   size_t first = 0;

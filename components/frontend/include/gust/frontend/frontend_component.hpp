@@ -54,9 +54,10 @@
 // Rates: one tick every 1 / `tick_rate_hz` (20 Hz default) runs the state machine; a
 //   search it asks for runs inline in that tick. The path is checked against a new map at
 //   most replan.map_check_rate_hz, from the sample at now on: every
-//   replan.map_check_stride-th sample and, between them, points along the polyline at most
-//   max_check_spacing() apart (clearance.hpp), so the check refuses every path the
-//   corridor's seed check would.
+//   replan.map_check_stride-th sample (1 by default: every one) and, between them, points
+//   at most max_check_spacing() apart (clearance.hpp), so with stride 1 the check refuses
+//   every path the corridor's seed check would (the check radius includes no sag for the
+//   chords of a larger stride).
 // Time budget: one search is capped at search.time_budget_ms (50 ms default, one tick at
 //   20 Hz) of wall time; building the checker for a new map costs ~ occupied voxels x
 //   the ball's voxels (a few ms for a 12 x 12 x 6 m window at 0.1 m).

@@ -99,8 +99,11 @@ struct ReplanOptions {
   // replan (kStalled). Key `stall_replan_s`, > 0.
   double stall_replan_s = 2.0;
   // The component checks the path against each new map (at most map_check_rate_hz) on
-  // every map_check_stride-th sample ahead of now (first_blocked_sample()).
-  int map_check_stride = 5;         // key `map_check_stride`, >= 1
+  // every map_check_stride-th sample ahead of now and the chords between them at
+  // max_check_spacing() (clearance.hpp). Only 1 (the default) checks the polyline the
+  // corridor sees; a larger stride checks chords that cut the path's curves (faster, but
+  // the corridor may then refuse a path the check passed).
+  int map_check_stride = 1;         // key `map_check_stride`, >= 1
   double map_check_rate_hz = 20.0;  // key `map_check_rate_hz`, > 0
 
   // Empty when valid, else "field = value: must be rule".
