@@ -72,6 +72,7 @@ struct Cell {
   Method method;
   std::optional<Eigen::Vector3d> force;
   std::vector<gust::closed_loop::TrialResult> trials;
+  std::optional<gust::closed_loop::FaultSpec> fault;
 };
 
 }  // namespace
@@ -98,6 +99,11 @@ int main(int argc, char** argv) {
                  "write DIR/index.html: the table, success vs force, top views coloured by a_y and "
                  "estimated vs true force (first seed of every cell)");
 #endif
+  std::string faults_file;
+  cli.add_option("--faults", faults_file,
+                 "fault plan (YAML, closed_loop/fault_plan.hpp): one row per fault and method, each fault a hostile "
+                 "or broken peer during the flight")
+      ->check(CLI::ExistingFile);
   cli.add_option("--trace", trace_file,
                  "write every trial's trace (10 Hz: true p, v, a_cmd, true and estimated force, clearance) as CSV");
   CLI11_PARSE(cli, argc, argv);
@@ -119,7 +125,14 @@ int main(int argc, char** argv) {
     for (const auto& m : split(methods, ',')) {
       const auto method = gust::closed_loop::parse_method(m);
       if (!method) throw gust::ConfigError("--methods: unknown method '" + m + "' (proposed, unaware, unaware+observer)");
-      for (const auto& f : force_list) cells.push_back(Cell{*method, f, {}});
+      for (const auto& f : force_list) cells.push_back(Cell{*method, f, {}, std::nullopt});
+    }
+    if (!faults_file.empty()) {
+      const auto plan = gust::closed_loop::load_fault_plan(faults_file);
+      std::vector<Cell> with_faults;
+      for (const auto& c : cells)
+        for (const auto& f : plan) with_faults.push_back(Cell{c.method, c.force, {}, f});
+      cells = std::move(with_faults);
     }
     struct Job {
       size_t cell;
@@ -143,6 +156,7 @@ int main(int argc, char** argv) {
         spec.zone_name = zone;
         spec.seed = j.seed;
         spec.config_dir = config_dir;
+        spec.fault = cells[j.cell].fault;
         try {
           auto r = gust::closed_loop::run_trial(spec);
           std::lock_guard<std::mutex> lock(mutex);
@@ -183,8 +197,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "trace: %s\n", trace_file.c_str());
     }
 
-    std::printf("%-18s %-14s %6s %8s %10s %10s %10s %10s %8s %9s\n", "method", "force", "trials", "success", "time s",
-                "cost", "clear m", "path err m", "replans", "nmpc ms");
+    std::printf("%-18s %-14s %-18s %6s %8s %10s %10s %10s %10s %8s %9s\n", "method", "force", "fault", "trials",
+                "success", "time s", "cost", "clear m", "path err m", "replans", "nmpc ms");
     std::string json = "[";
 #ifdef GUST_HAVE_VIZ
     std::vector<gust::viz::ReportRow> report_rows;
@@ -192,7 +206,7 @@ int main(int argc, char** argv) {
     for (const auto& c : cells) {
       int ok = 0;
       double time_sum = 0, cost_sum = 0, replans = 0;
-      int replans_max = 0, brakes = 0, unconstrained = 0, fallbacks = 0, nmpc_failures = 0, refused = 0;
+      int collisions = 0, replans_max = 0, brakes = 0, unconstrained = 0, fallbacks = 0, nmpc_failures = 0, refused = 0;
       double clear = std::numeric_limits<double>::infinity(), path_error = 0;
       std::vector<double> ms;
       for (const auto& t : c.trials) {
@@ -205,6 +219,7 @@ int main(int argc, char** argv) {
         path_error = std::max(path_error, t.max_path_error_m);
         replans += t.replans;
         replans_max = std::max(replans_max, t.replans);
+        collisions += t.collision ? 1 : 0;
         brakes += t.brake_events;
         unconstrained += t.unconstrained_cycles;
         fallbacks += t.corridor_fallbacks;
@@ -218,8 +233,8 @@ int main(int argc, char** argv) {
       const double tt = ok ? time_sum / ok : std::nan(""), cost = ok ? cost_sum / ok : std::nan("");
       const std::string force = c.force ? num(c.force->x(), 2) + "," + num(c.force->y(), 2) + "," + num(c.force->z(), 2)
                                         : "scenario";
-      std::printf("%-18s %-14s %6zu %8.2f %10s %10s %10s %10s %8.2f %9s\n", to_string(c.method), force.c_str(),
-                  c.trials.size(), rate, num(tt, 2).c_str(), num(cost, 2).c_str(), num(clear, 3).c_str(),
+      std::printf("%-18s %-14s %-18s %6zu %8.2f %10s %10s %10s %10s %8.2f %9s\n", to_string(c.method), force.c_str(),
+                  c.fault ? c.fault->name.c_str() : "-", c.trials.size(), rate, num(tt, 2).c_str(), num(cost, 2).c_str(), num(clear, 3).c_str(),
                   num(path_error, 3).c_str(), replans / n, num(median(ms), 3).c_str());
 #ifdef GUST_HAVE_VIZ
       report_rows.push_back(gust::viz::ReportRow{scenario, to_string(c.method), c.force, static_cast<int>(c.trials.size()),
@@ -227,10 +242,11 @@ int main(int argc, char** argv) {
 #endif
       if (json.size() > 1) json += ",";
       json += "{\"scenario\":\"" + scenario + "\",\"method\":\"" + to_string(c.method) + "\",\"force\":" +
-              (c.force ? "[" + force + "]" : "null") + ",\"trials\":" + std::to_string(c.trials.size()) +
+              (c.force ? "[" + force + "]" : "null") +
+              ",\"fault\":" + (c.fault ? "\"" + c.fault->name + "\"" : std::string("null")) + ",\"trials\":" + std::to_string(c.trials.size()) +
               ",\"success_rate\":" + num(rate, 3) + ",\"traj_time_s\":" + num(tt, 3) + ",\"control_cost\":" +
               num(cost, 3) + ",\"min_clearance_m\":" + num(clear, 3) + ",\"max_path_error_m\":" + num(path_error, 3) + ",\"replans_mean\":" + num(replans / n, 2) +
-              ",\"replans_max\":" + std::to_string(replans_max) + ",\"brake_events\":" + std::to_string(brakes) +
+              ",\"collisions\":" + std::to_string(collisions) + ",\"replans_max\":" + std::to_string(replans_max) + ",\"brake_events\":" + std::to_string(brakes) +
               ",\"corridor_fallback_cycles\":" + std::to_string(fallbacks) +
               ",\"unconstrained_cycles\":" + std::to_string(unconstrained) +
               ",\"nmpc_failed_cycles\":" + std::to_string(nmpc_failures) +

@@ -457,6 +457,7 @@ TEST(NmpcComponent, APathWithoutACorridorIsNotFlownFromRest) {
   EXPECT_EQ(st.health(), msg::NMPC_DEGRADED);
   EXPECT_EQ(st.constraint_source(), msg::CONSTRAINT_NONE);
   EXPECT_NE(st.reason().find("braking to a hold: no corridor for path 1 yet"), std::string::npos) << st.reason();
+  EXPECT_TRUE(st.braking());
   EXPECT_EQ(st.brake_events(), 1u);
 }
 

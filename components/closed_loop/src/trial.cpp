@@ -1,6 +1,7 @@
 #include "gust/closed_loop/trial.hpp"
 
 #include <chrono>
+#include <deque>
 #include <cmath>
 #include <exception>
 #include <algorithm>
@@ -45,6 +46,137 @@ Config load_component_config(const std::string& dir, const std::string& name) {
   root.finish();
   return c;
 }
+
+// The fault of a trial as a peer on the bus: its own publishers and one timer, registered
+// after every component (deterministic). Tracks the current path to aim at it.
+class FaultInjector {
+ public:
+  FaultInjector(LockstepBus& bus, const std::optional<FaultSpec>& fault) : bus_(bus) {
+    if (!fault) return;
+    f_ = *fault;
+    bus_.subscribe<msg::ReferencePath>("reference_path", [this](const msg::ReferencePath& p) {
+      path_id_ = p.path_id();
+      path_samples_ = p.samples().size();
+    });
+    double rate = f_.rate_hz;
+    switch (f_.kind) {
+      case FaultKind::kRogueSetpoint:
+        setpoint_ = bus_.advertise<msg::TrajectorySetpoint>("trajectory_setpoint");
+        rate = rate > 0 ? rate : 100.0;
+        break;
+      case FaultKind::kForceOutlier:
+        force_ = bus_.advertise<msg::ExternalForce>("external_force");
+        rate = rate > 0 ? rate : 20.0;
+        break;
+      case FaultKind::kStrayCorridor:
+      case FaultKind::kBadCorridor:
+        corridor_ = bus_.advertise<msg::Corridor>("corridor");
+        rate = rate > 0 ? rate : 2.0;
+        break;
+      case FaultKind::kBadOdometry:
+      case FaultKind::kStaleOdometry:
+        odometry_ = bus_.advertise<msg::Odometry>("odometry");
+        bus_.subscribe<msg::Odometry>("odometry", [this](const msg::Odometry& o) {
+          if (o.header().seq() & kInjected) return;  // our own samples
+          history_.push_back(o);
+          while (!history_.empty() && o.header().stamp_ns() - history_.front().header().stamp_ns() > kNsPerSec)
+            history_.pop_front();
+        });
+        rate = rate > 0 ? rate : 100.0;
+        break;
+    }
+    bus_.timer(from_hz(rate), [this] { tick(); });
+  }
+
+ private:
+  static msg::Polytope box(double half) {
+    msg::Polytope p;
+    for (int i = 0; i < 3; ++i)
+      for (double sign : {1.0, -1.0}) {
+        Eigen::Vector3d n = Eigen::Vector3d::Zero();
+        n[i] = sign;
+        msg::Halfspace h;
+        h.normal(msgs::to_msg(n));
+        h.offset(half);
+        p.halfspaces().push_back(h);
+      }
+    return p;
+  }
+  void tick() {
+    const double t = to_sec(bus_.now());
+    if (t < f_.start_s || t > f_.start_s + f_.duration_s) return;
+    const msg::Header h = msgs::make_header(bus_.now(), seq_++, "world");
+    switch (f_.kind) {
+      case FaultKind::kRogueSetpoint: {
+        msg::TrajectorySetpoint sp;  // all zeros: "fly to the origin, no thrust"
+        sp.header(h);
+        setpoint_.publish(sp);
+        break;
+      }
+      case FaultKind::kForceOutlier: {
+        msg::ExternalForce m;
+        m.header(h);
+        m.force(msgs::to_msg(Eigen::Vector3d(0, 0, 1e6)));
+        m.nominal_force(m.force());
+        m.sigma(msgs::to_msg(Eigen::Vector3d::Constant(0.1)));
+        m.status(msg::ESTIMATE_OK);
+        m.valid(true);
+        m.nominal_valid(true);
+        force_.publish(m);
+        break;
+      }
+      case FaultKind::kStrayCorridor:
+        for (uint32_t id : {path_id_ > 0 ? path_id_ - 1 : 0u, path_id_ + 1}) {
+          msg::Corridor c;
+          c.header(h);
+          c.path_id(id);
+          c.polytopes().push_back(box(40.0));
+          c.sample_polytope().assign(path_samples_, 0);
+          corridor_.publish(c);
+        }
+        break;
+      case FaultKind::kBadCorridor: {
+        msg::Corridor c;
+        c.header(h);
+        c.path_id(path_id_);
+        c.polytopes().push_back(box(40.0));
+        if (seq_ % 2)
+          c.polytopes()[0].halfspaces().clear();
+        else
+          for (auto& hs : c.polytopes()[0].halfspaces())
+            hs.normal(msgs::to_msg(Eigen::Vector3d(1e6 * msgs::to_eigen(hs.normal()))));
+        c.sample_polytope().assign(path_samples_, 0);
+        corridor_.publish(c);
+        break;
+      }
+      case FaultKind::kBadOdometry:
+      case FaultKind::kStaleOdometry: {
+        if (history_.empty()) return;
+        msg::Odometry o = f_.kind == FaultKind::kStaleOdometry ? history_.front() : history_.back();
+        if (f_.kind == FaultKind::kBadOdometry) {
+          if (seq_ % 2)
+            o.position().x(std::nan(""));
+          else
+            o.orientation().w(o.orientation().w() + 0.5);
+        }
+        o.header().seq(kInjected | seq_);
+        odometry_.publish(o);
+        break;
+      }
+    }
+  }
+
+  LockstepBus& bus_;
+  FaultSpec f_;
+  Publisher<msg::TrajectorySetpoint> setpoint_;
+  Publisher<msg::ExternalForce> force_;
+  Publisher<msg::Corridor> corridor_;
+  Publisher<msg::Odometry> odometry_;
+  std::deque<msg::Odometry> history_;
+  static constexpr uint32_t kInjected = 0x80000000u;  // seq bit of the injector's own odometry
+  uint32_t path_id_ = 0, seq_ = 0;
+  size_t path_samples_ = 0;
+};
 
 constexpr double kTrackingReferenceAt = 0.2;  // s, sim time the tracking mission's reference is published
 
@@ -166,9 +298,7 @@ TrialResult run_trial_here(const TrialSpec& spec) {
     r.rejected_corridors = static_cast<int>(s.rejected_corridors());
     r.refused_forces = static_cast<int>(s.refused_forces());
     if (s.health() == msg::NMPC_FAILED && s.path_id() != 0) ++r.nmpc_failures;
-    if (s.path_id() != 0 && s.constraint_source() == msg::CONSTRAINT_NONE &&
-        s.reason().rfind("braking to a hold", 0) != 0)
-      ++r.unconstrained_cycles;
+    if (s.path_id() != 0 && s.constraint_source() == msg::CONSTRAINT_NONE && !s.braking()) ++r.unconstrained_cycles;
   });
   Eigen::Vector3d force_est = Eigen::Vector3d::Zero();
   bus.subscribe<msg::ExternalForce>("external_force", [&](const msg::ExternalForce& f) {
@@ -204,6 +334,7 @@ TrialResult run_trial_here(const TrialSpec& spec) {
     ts.clearance_m = g.clearance();
     r.trace.push_back(ts);
   });
+  FaultInjector injector(bus, spec.fault);
   if (spec.on_bus) spec.on_bus(bus);
 
   // A margin past the time limit: the sim ends the run itself at its limit.

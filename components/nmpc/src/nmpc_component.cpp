@@ -565,6 +565,7 @@ void NmpcComponent::publish_status(TimeNs t0, msg::NmpcHealth health, const std:
   m.replan_request(replan);
   m.reason(reason);
   m.constraint_source(source_);
+  m.braking(braking_);
   m.disturbance_bound(msgs::to_msg(Eigen::Vector3d(problem_.disturbance_bound.cwiseMax(0.0))));
   m.corridor_fallbacks(static_cast<uint32_t>(counters_.corridor_fallbacks));
   m.brake_events(static_cast<uint32_t>(counters_.brake_events));

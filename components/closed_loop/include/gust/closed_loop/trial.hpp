@@ -33,6 +33,8 @@
 #include <string>
 #include <vector>
 
+#include "gust/closed_loop/fault_plan.hpp"
+
 namespace gust {
 class Bus;
 }
@@ -56,6 +58,8 @@ struct TrialSpec {
   // Called once every component is on the bus, before the first step: attach observers
   // (e.g. a viewer) that live as long as the caller keeps them. Runs on the trial thread.
   std::function<void(Bus&)> on_bus;
+  // A hostile or broken peer on the bus during the flight (fault_plan.hpp).
+  std::optional<FaultSpec> fault;
   // > 0: sim time advances at most this many times wall time (for watching a trial live);
   // 0: as fast as the CPU allows.
   double realtime_factor = 0.0;

@@ -7,7 +7,8 @@
 //     (R = Rz(yaw) Ry(pitch) Rx(roll); yaw kept continuous across +-pi); roll / pitch
 //     measured too with `use_measured_attitude`, else the commanded ones of the previous
 //     prediction (nmpc_component_config.hpp says why). Its stamp (clamped to [now - odometry_timeout_s, now]) is
-//     the time of stage 0. Non-finite fields or a quaternion far from unit norm: dropped.
+//     the time of stage 0. Samples failing gust::msgs::check_odometry, older than the newest
+//     one taken, or stamped beyond now + odometry_timeout_s: dropped.
 //   external_force (msg::ExternalForce, command): valid estimates with status OK /
 //     DEGRADED that pass gust::msgs::ForceGate (finite, inside +-`force_envelope`, no jump
 //     beyond their own uncertainty unless it persists: a real step) give the nominal force
@@ -91,7 +92,7 @@
 namespace gust::nmpc {
 
 struct NmpcCounters {
-  uint64_t rejected_odometry = 0;   // non-finite fields, quaternion not unit
+  uint64_t rejected_odometry = 0;   // msgs::check_odometry, older than the newest taken, future stamps
   uint64_t unusable_odometry = 0;   // status INITIALIZING / INVALID
   uint64_t rejected_forces = 0;     // msgs::ForceGate: non-finite, outside force_envelope, jumps
   uint64_t unusable_forces = 0;     // valid = false or status not OK / DEGRADED
