@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "gust/core/config.hpp"
 
 namespace gust {
@@ -65,6 +67,31 @@ TEST(Config, SyntaxErrorsAndBadFilesNameTheFile) {
   EXPECT_NE(error_of([] { ConfigNode::load_string("- 1\n- 2\n", "l.yaml"); }).find("top level must be a map"),
             std::string::npos);
   EXPECT_NE(error_of([] { ConfigNode::load_file("/nonexistent/x.yaml"); }).find("cannot open"), std::string::npos);
+}
+
+TEST(Config, DuplicateKeyIsAnErrorNamingFileKeyAndBothLines) {
+  // yaml-cpp alone keeps the first value and ignores the second, even an invalid one.
+  EXPECT_EQ(error_of([] { ConfigNode::load_string("rate: 20\nname: a\nrate: fast\n", "nmpc.yaml"); }),
+            "nmpc.yaml: duplicate key 'rate' at line 3 (first at line 1)");
+  EXPECT_EQ(error_of([] { ConfigNode::load_string("rate: 20\nsub:\n  k: 1\n  j: 2\n  k: -5\n", "a.yaml"); }),
+            "a.yaml: duplicate key 'sub.k' at line 5 (first at line 3)");
+  // Inside a list of maps, in flow style: both on one line, so the columns are named.
+  EXPECT_EQ(error_of([] { ConfigNode::load_string("obstacles:\n  - {type: box}\n  - {type: box, type: cyl}\n", "s.yaml"); }),
+            "s.yaml: duplicate key 'obstacles[1].type' at line 3, column 17 (first at line 3, column 6)");
+  // The same key in two different maps is fine.
+  EXPECT_NO_THROW(ConfigNode::load_string("a: {k: 1}\nb: {k: 1}\nc: [{k: 1}, {k: 2}]\n", "ok.yaml"));
+}
+
+TEST(Config, DuplicateKeyInAFileNamesThePath) {
+  const std::string path = ::testing::TempDir() + "/gust_config_duplicate.yaml";
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("# comment\nweights:\n  position: 1.0\n  rate: 2.0\n  position: -3\n", f);
+    std::fclose(f);
+  }
+  EXPECT_EQ(error_of([&] { ConfigNode::load_file(path); }),
+            path + ": duplicate key 'weights.position' at line 5 (first at line 3)");
 }
 
 }  // namespace

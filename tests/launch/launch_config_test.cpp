@@ -172,6 +172,19 @@ TEST(LaunchConfig, OverridesSetAppendAndNameWhatIsWrong) {
   EXPECT_NE(typo.find("t.yaml (with --set): unknown key 'processes[0].restrat'"), std::string::npos) << typo;
 }
 
+TEST(LaunchConfig, DuplicateKeysAreErrorsWithAndWithoutOverrides) {
+  // The second 'restart' is invalid; without the check the first would be used silently.
+  const std::string text = "name: t\nprocesses:\n  - name: a\n    command: x\n    restart: never\n"
+                           "    restart: sometimes\n";
+  const std::string expected = "t.yaml: duplicate key 'processes[0].restart' at line 6 (first at line 5)";
+  EXPECT_EQ(error_of(text), expected);
+  // --set re-emits the document: the lines named are still those of the file.
+  EXPECT_EQ(error_of(text, {"a.args+=one"}), expected);
+  EXPECT_EQ(error_of(kMinimal, {"a.args=[{k: 1, k: 2}]"}),
+            "t.yaml: --set 'a.args=[{k: 1, k: 2}]': the value is not valid: the value: duplicate key '[0].k' at "
+            "line 1, column 9 (first at line 1, column 3)");
+}
+
 class Specs : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -147,6 +147,8 @@ TEST(Messages, YamlInputErrorsNameTheField) {
   EXPECT_DOUBLE_EQ(g.z(), 1.2);
   EXPECT_FALSE(from_yaml("{x: 10, w: 1}", &g, &e));
   EXPECT_NE(e.find("unknown field 'w'"), std::string::npos) << e;
+  EXPECT_FALSE(from_yaml("{x: 10, y: 0, x: 3}", &g, &e));
+  EXPECT_EQ(e, "duplicate key 'x' at line 1, column 15 (first at line 1, column 2)");
   EXPECT_FALSE(from_yaml("{x: ten}", &g, &e));
   EXPECT_NE(e.find("field 'x'"), std::string::npos) << e;
   EXPECT_FALSE(from_yaml("{header: {stamp_ns: 1.5}}", &g, &e));

@@ -104,6 +104,7 @@ TEST(Scenario, InvalidFilesAreRejectedNamingTheKey) {
   };
   const std::vector<Case> cases = {
       {kBase + "colour: red\n", "unknown key 'colour'"},
+      {kBase + "time_limit_s: 30\ntime_limit_s: -1\n", "bad.yaml: duplicate key 'time_limit_s' at line 4 (first at line 3)"},
       {kBase + "vehicle: {mass: 1}\n", "unknown key 'vehicle.mass'"},
       {kBase + "obstacles: [{type: cylinder, center: [0, 5], radius: -1, z_max: 2}]\n",
        "key 'obstacles[0].radius': expected a value > 0"},

@@ -124,7 +124,58 @@ void check_unknown(const detail::ConfigDoc& doc, const YAML::Node& n, const std:
   }
 }
 
+std::string position(const YAML::Mark& m, bool with_column) {
+  std::string s = "line " + std::to_string(m.line + 1);
+  if (with_column) s += ", column " + std::to_string(m.column + 1);
+  return s;
+}
+
+// Depth-first over maps and lists; the first map holding a scalar key twice wins.
+std::string duplicate_in(const YAML::Node& n, const std::string& path, int depth) {
+  if (depth > 256) return {};  // aliases cannot nest deeper than the text; a guard only
+  if (n.IsMap()) {
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) continue;
+      const std::string key = kv.first.Scalar();
+      const std::string sub = path.empty() ? key : path + "." + key;
+      const YAML::Mark at = kv.first.Mark();
+      const auto [it, fresh] = seen.emplace(key, at);
+      if (!fresh) {
+        const bool same_line = it->second.line == at.line;
+        return "duplicate key '" + sub + "' at " + position(at, same_line) + " (first at " +
+               position(it->second, same_line) + ")";
+      }
+    }
+    for (const auto& kv : n) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+      std::string found = duplicate_in(kv.second, path.empty() ? key : path + "." + key, depth + 1);
+      if (!found.empty()) return found;
+    }
+  } else if (n.IsSequence()) {
+    for (size_t i = 0; i < n.size(); ++i) {
+      std::string found = duplicate_in(n[i], path + "[" + std::to_string(i) + "]", depth + 1);
+      if (!found.empty()) return found;
+    }
+  }
+  return {};
+}
+
 }  // namespace
+
+std::string find_duplicate_key(const YAML::Node& node) { return duplicate_in(node, "", 0); }
+
+YAML::Node parse_yaml(const std::string& text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
+                      std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  if (const std::string dup = find_duplicate_key(root); !dup.empty()) throw ConfigError(origin + ": " + dup);
+  return root;
+}
 
 Rule<double> positive() {
   return [](const double& v) { return v > 0 ? std::string{} : std::string{"a value > 0"}; };
@@ -170,12 +221,7 @@ ConfigNode::~ConfigNode() = default;
 ConfigNode ConfigNode::load_string(const std::string& text, const std::string& origin) {
   auto doc = std::make_shared<detail::ConfigDoc>();
   doc->origin = origin;
-  try {
-    doc->root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(origin + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
-                      ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
+  doc->root = parse_yaml(text, origin);
   if (doc->root.IsNull()) doc->root = YAML::Node(YAML::NodeType::Map);
   if (!doc->root.IsMap())
     throw ConfigError(origin + ": the top level must be a map of keys, got " +

@@ -70,9 +70,9 @@ void apply_override(YAML::Node root, const std::string& origin, const std::strin
   }
   YAML::Node value;
   try {
-    value = YAML::Load(text.substr(eq + 1));
-  } catch (const YAML::Exception& e) {
-    fail(std::string("the value is not valid YAML: ") + e.what());
+    value = parse_yaml(text.substr(eq + 1), "the value");
+  } catch (const ConfigError& e) {
+    fail(std::string("the value is not valid: ") + e.what());
   }
   const size_t dot = lhs.find('.');
   if (dot == std::string::npos) {
@@ -190,12 +190,7 @@ LaunchConfig load_launch_string(const std::string& text, const std::string& orig
   std::string effective = text;
   std::string where = origin;
   if (!overrides.empty()) {
-    YAML::Node doc;
-    try {
-      doc = YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-      throw ConfigError(origin + ": " + e.what());
-    }
+    YAML::Node doc = parse_yaml(text, origin);  // duplicates are found in the file as written
     if (!doc.IsMap()) throw ConfigError(origin + ": expected a map at the top level");
     for (const auto& o : overrides) apply_override(doc, origin, o);
     YAML::Emitter out;

@@ -9,6 +9,13 @@
 //   gust::ConfigNode w = root.child("weights");   // missing child -> empty map
 //   ...
 //   root.finish();  // rejects every key of the whole tree that was never read
+//
+// Every YAML text the project reads (component configs, scenarios, launch files and
+// their --set values, message YAML of gust_topic pub) is parsed by parse_yaml() or
+// checked with find_duplicate_key(): a mapping key given twice in one map is an error
+// naming the file, the key path and both lines, e.g.
+//   config/nmpc.yaml: duplicate key 'weights.position' at line 12 (first at line 9)
+// (yaml-cpp itself would silently keep the first value).
 #pragma once
 
 #include <Eigen/Core>
@@ -53,13 +60,24 @@ Rule<std::string> one_of(std::vector<std::string> allowed);
 // Every component of a vector finite (NaN/inf rejected for all doubles anyway).
 Rule<Eigen::Vector3d> non_negative_vec();
 
+// Parses one YAML document; throws ConfigError naming `origin` on a syntax error (line
+// and column) or on a duplicate mapping key anywhere in it (key path and both lines).
+YAML::Node parse_yaml(const std::string& text, const std::string& origin);
+
+// The first mapping key repeated within one map anywhere under `node`, described as
+// "duplicate key 'a.b' at line 7 (first at line 3)" (lines 1-based, columns added when
+// both are on one line); empty when every key is unique. For callers that report
+// errors without exceptions (message YAML).
+std::string find_duplicate_key(const YAML::Node& node);
+
 namespace detail {
 struct ConfigDoc;
 }
 
 class ConfigNode {
  public:
-  // Parse a file; throws ConfigError naming the file on I/O or YAML syntax errors.
+  // Parse a file; throws ConfigError naming the file on I/O or YAML syntax errors and
+  // on duplicate keys (parse_yaml).
   static ConfigNode load_file(const std::string& path);
   // Parse YAML text; `origin` names it in messages (e.g. "<inline>").
   static ConfigNode load_string(const std::string& text, const std::string& origin);

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "gust/core/config.hpp"
 #include "gust/msgs/reflect.hpp"
 
 namespace gust::msgs {
@@ -208,6 +209,10 @@ bool from_yaml(const std::string& text, T* msg, std::string* error) {
     n = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     *error = "YAML syntax error: " + e.msg;
+    return false;
+  }
+  if (const std::string dup = find_duplicate_key(n); !dup.empty()) {
+    *error = dup;
     return false;
   }
   if (n.IsNull()) return true;
