@@ -1,7 +1,9 @@
 // gust_bag: inspect and export recordings.
 //   gust_bag info flight.db [--json]
 //   gust_bag export flight.db external_force --format csv --output force.csv
-//   gust_bag check flight.db            SQLite integrity check
+//   gust_bag check flight.db            SQLite integrity check, then every payload decoded
+//                                       with its topic's type; each row that does not
+//                                       decode is listed; exit 1 if anything failed
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -12,6 +14,7 @@
 #include "gust/msgs/flat.hpp"
 #include "gust/msgs/messages.hpp"
 #include "gust/record/bag.hpp"
+#include "gust/record/bag_check.hpp"
 
 namespace {
 
@@ -108,6 +111,30 @@ int export_topic(const std::string& path, const std::string& topic, const std::s
   return 0;
 }
 
+int check(const std::string& path) {
+  gust::record::BagReader reader(path);
+  const std::string problem = reader.check_integrity();
+  if (!problem.empty()) std::cout << path << ": SQLite integrity check failed: " << problem << "\n";
+  const gust::TimeNs start = reader.start_ns();
+  const auto result = gust::record::check_payloads(reader, [&](const gust::record::UndecodableRow& r) {
+    std::printf("%s: row %lld: topic '%s'%s sample %llu, receive_ns %lld (%.3f s): %s\n", path.c_str(),
+                static_cast<long long>(r.row_id), r.topic.c_str(),
+                r.type_name.empty() ? "" : (" (" + r.type_name + ")").c_str(),
+                static_cast<unsigned long long>(r.index), static_cast<long long>(r.receive_ns),
+                gust::to_sec(r.receive_ns - start), r.why.c_str());
+  });
+  std::fflush(stdout);
+  if (!result.read_error.empty()) std::cout << result.read_error << "\n";
+  if (problem.empty() && result.ok()) {
+    std::cout << path << ": ok (" << result.rows << " messages, every payload decodes)" << std::endl;
+    return 0;
+  }
+  std::cout << path << ": FAILED: " << result.undecodable << " of " << result.rows << " rows read do not decode"
+            << (result.read_error.empty() ? "" : "; reading stopped at a corrupt page")
+            << (problem.empty() ? "" : "; the SQLite integrity check failed") << std::endl;
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -118,26 +145,23 @@ int main(int argc, char** argv) {
   bool json = false;
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")->capture_default_str();
   auto* info_cmd = cli.add_subcommand("info", "topics, types, counts, rates, duration");
-  info_cmd->add_option("file", path, "bag file")->required();
+  info_cmd->add_option("file", path, "bag file")->required()->check(CLI::ExistingFile);
   info_cmd->add_flag("--json", json, "one JSON line instead of a table");
   auto* export_cmd = cli.add_subcommand("export", "one topic to CSV (flat columns) or JSON lines");
-  export_cmd->add_option("file", path, "bag file")->required();
+  export_cmd->add_option("file", path, "bag file")->required()->check(CLI::ExistingFile);
   export_cmd->add_option("topic", topic, "recorded topic name, e.g. external_force")->required();
   export_cmd->add_option("--format", format, "csv or json")->check(CLI::IsMember({"csv", "json"}))->capture_default_str();
   export_cmd->add_option("-o,--output", output, "file to write (default: stdout)");
-  auto* check_cmd = cli.add_subcommand("check", "SQLite integrity check of the file");
-  check_cmd->add_option("file", path, "bag file")->required();
-  CLI11_PARSE(cli, argc, argv);
+  auto* check_cmd = cli.add_subcommand(
+      "check", "SQLite integrity check, then every payload decoded with its topic's type (exit 1 on any failure)");
+  check_cmd->add_option("file", path, "bag file")->required()->check(CLI::ExistingFile);
+  if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
 
   gust::AppOptions opt;
   opt.log_level = log_level;
   return gust::run_main("gust_bag", opt, [&]() -> int {
     if (*info_cmd) return info(path, json);
     if (*export_cmd) return export_topic(path, topic, format, output);
-    gust::record::BagReader reader(path);
-    const std::string problem = reader.check_integrity();
-    if (!problem.empty()) throw BagError(path + ": integrity check failed: " + problem);
-    std::cout << path << ": ok (" << reader.info().message_count << " messages)" << std::endl;
-    return 0;
+    return check(path);
   });
 }

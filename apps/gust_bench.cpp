@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
 #endif
   cli.add_option("--trace", trace_file,
                  "write every trial's trace (10 Hz: true p, v, a_cmd, true and estimated force, clearance) as CSV");
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
 
   gust::AppOptions opt;
   opt.log_level = log_level;

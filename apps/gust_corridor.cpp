@@ -7,7 +7,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"gust_corridor: safe flight corridor (convex polytopes) around the reference path", "gust_corridor"};
   gust::AppOptions opt;
   gust::add_common_options(cli, &opt);
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
   return gust::run_main("gust_corridor", opt, [&] {
     auto root = gust::load_config(opt.config);
     const auto config = gust::corridor::CorridorComponentConfig::load(root);

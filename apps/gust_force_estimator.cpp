@@ -9,7 +9,7 @@ int main(int argc, char** argv) {
                "gust_force_estimator"};
   gust::AppOptions opt;
   gust::add_common_options(cli, &opt);
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
   return gust::run_main("gust_force_estimator", opt, [&] {
     auto root = gust::load_config(opt.config);
     const auto config = gust::force_estimator::ForceEstimatorComponentConfig::load(root);

@@ -9,7 +9,7 @@ int main(int argc, char** argv) {
                "gust_frontend"};
   gust::AppOptions opt;
   gust::add_common_options(cli, &opt);
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
   return gust::run_main("gust_frontend", opt, [&] {
     auto root = gust::load_config(opt.config);
     const auto config = gust::frontend::FrontendComponentConfig::load(root);

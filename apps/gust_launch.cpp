@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   cli.add_flag("--dry-run", dry_run, "print each process's command line and exit");
   cli.set_version_flag("--version", std::string("gust_launch ") + gust::version_string());
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
 
   gust::launch::LaunchConfig config;
   std::vector<gust::launch::ProcessSpec> specs;

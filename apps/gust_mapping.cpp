@@ -6,7 +6,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"gust_mapping: OctoMap occupancy map from depth point clouds", "gust_mapping"};
   gust::AppOptions opt;
   gust::add_common_options(cli, &opt);
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
   return gust::run_main("gust_mapping", opt, [&] {
     auto root = gust::load_config(opt.config);
     const auto config = gust::mapping::MappingComponentConfig::load(root);

@@ -8,7 +8,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"gust_nmpc: force-resilient NMPC tracking the reference inside the corridor", "gust_nmpc"};
   gust::AppOptions opt;
   gust::add_common_options(cli, &opt);
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
   return gust::run_main("gust_nmpc", opt, [&] {
     auto root = gust::load_config(opt.config);
     const auto config = gust::nmpc::NmpcComponentConfig::load(root);

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   cli.add_option("--exclude", exclude, "glob on topic names to leave out (repeatable)");
   cli.add_option("--duration", duration_s, "stop after S seconds (0 = until Ctrl-C)")->check(CLI::NonNegativeNumber);
   cli.add_flag("--overwrite", overwrite, "replace an existing file");
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
 
   return gust::run_main("gust_record", opt, [&]() -> int {
     auto root = gust::load_config(opt.config);

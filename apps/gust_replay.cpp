@@ -7,9 +7,13 @@
 //       feeds the recording into in-process components as fast as possible, records their
 //       outputs, and prints a digest per output topic: identical on every run (regression
 //       use; topics carrying wall-clock solve times excepted).
+// Exit 1 (in both modes) on any read error (a corrupt page: the replay stops there) or
+// undecodable sample (skipped, the rest is replayed), naming the bag, the row and what
+// failed; everything replayed before is kept (the --output bag is closed complete).
 #include <chrono>
-#include <map>
 #include <iostream>
+#include <map>
+#include <optional>
 #include <thread>
 
 #include "gust/core/app.hpp"
@@ -72,7 +76,7 @@ int main(int argc, char** argv) {
   cli.add_option("-o,--output", output, "with --lockstep: bag file for the components' outputs");
   cli.add_flag("--overwrite", overwrite, "replace an existing --output file");
   cli.add_flag("--json", json, "print a JSON summary line at the end");
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
 
   return gust::run_main("gust_replay", opt, [&]() -> int {
     if (!include.empty()) ro.include = include;
@@ -90,6 +94,7 @@ int main(int argc, char** argv) {
     const auto info = reader.info();
     const auto t0 = std::chrono::steady_clock::now();
     std::string summary;
+    std::optional<std::string> failure;  // what failed, named for the final message
 
     if (lockstep) {
       if (runs.empty()) throw gust::ConfigError("--lockstep needs at least one --run COMPONENT");
@@ -121,9 +126,15 @@ int main(int argc, char** argv) {
       }
       replayer.schedule_exact(bus);
       // One simulated second past the last sample lets the components finish.
-      const gust::TimeNs end = info.last_receive_ns + gust::kNsPerSec;
+      gust::TimeNs end = info.last_receive_ns + gust::kNsPerSec;
       gust::TimeNs next_progress = bus.now() + 10 * gust::kNsPerSec;
+      bool cut_short = false;
       while (!stop && bus.now() < end) {
+        if (!cut_short && !replayer.error().empty()) {
+          // A read error ended the input: the components get their second to finish.
+          cut_short = true;
+          end = std::min(end, bus.now() + gust::kNsPerSec);
+        }
         bus.run_until(std::min(end, bus.now() + gust::kNsPerSec));
         if (bus.now() >= next_progress) {
           spdlog::info("replay: {:.0f} of {:.0f} s", gust::to_sec(bus.now() - reader.start_ns()),
@@ -131,9 +142,11 @@ int main(int argc, char** argv) {
           next_progress += 10 * gust::kNsPerSec;
         }
       }
-      if (writer) writer->close();
+      if (writer) writer->close();  // complete: whatever was produced before a failure is kept
+      if (replayer.failed()) failure = replayer.failure();
       summary = "{\"published\":" + std::to_string(replayer.published()) +
-                ",\"decode_errors\":" + std::to_string(replayer.decode_errors());
+                ",\"decode_errors\":" + std::to_string(replayer.decode_errors()) +
+                ",\"read_error\":" + (replayer.error().empty() ? "false" : "true");
       if (writer) {
         summary += ",\"outputs\":" + std::to_string(writer->committed_count()) +
                    ",\"output_digests\":" + digests_json(output);
@@ -151,16 +164,18 @@ int main(int argc, char** argv) {
       bus.spin(&stop);
       summary = "{\"published\":" + std::to_string(replayer.published()) +
                 ",\"decode_errors\":" + std::to_string(replayer.decode_errors()) +
+                ",\"read_error\":" + (replayer.error().empty() ? "false" : "true") +
                 ",\"loops\":" + std::to_string(replayer.loops());
-      if (!replayer.error().empty()) {
-        spdlog::error("replay: {}", replayer.error());
-        return 1;
-      }
+      if (replayer.failed()) failure = replayer.failure();
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     summary += ",\"wall_s\":" + std::to_string(wall) + "}";
     spdlog::info("replay: {}", summary);
     if (json) std::cout << summary << std::endl;
+    if (failure) {
+      spdlog::error("replay: FAILED: {}", *failure);
+      return 1;
+    }
     return 0;
   });
 }

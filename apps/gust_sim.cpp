@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   cli.add_option("--duration", duration_s, "stop after S simulated seconds (0 = the scenario's time limit)")
       ->check(CLI::NonNegativeNumber);
   cli.add_flag("--json", json, "print the run summary as one JSON line at the end");
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
 
   return gust::run_main("gust_sim", opt, [&]() -> int {
     auto root = gust::load_config(opt.config);

@@ -199,7 +199,7 @@ int main(int argc, char** argv) {
   for (auto* c : {echo, hz, pub})
     c->add_option("--wait", a.wait_s, "seconds to wait for discovery / a subscriber")->capture_default_str();
 
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
   return gust::run_main("gust_topic", a.app, [&] {
     const auto& stop = gust::install_stop_signals();
     DdsBus bus(gust::make_dds_options(a.app, "gust_topic"));

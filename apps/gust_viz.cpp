@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
   cli.add_option("--zone", zone, "lockstep: force zone --zone-force sets")->capture_default_str();
   cli.add_option("--seed", seed, "lockstep: scenario seed")->capture_default_str();
   cli.add_option("--config-dir", config_dir, "lockstep: folder with the component YAML files")->capture_default_str();
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
 
   return gust::run_main("gust_viz", opt, [&]() -> int {
     auto root = gust::load_config(opt.config);

@@ -10,6 +10,23 @@ foreach(app IN LISTS GUST_APPS)
   endif()
 endforeach()
 
+# Command-line errors of every built app exit 2 naming the problem (no DDS involved).
+set(GUST_BUILT_APPS "")
+foreach(app IN LISTS GUST_APPS)
+  if(TARGET ${app})
+    list(APPEND GUST_BUILT_APPS ${app})
+  endif()
+endforeach()
+if(GUST_BUILT_APPS)
+  add_executable(gust_cli_errors_tests cli_errors_test.cpp)
+  target_link_libraries(gust_cli_errors_tests PRIVATE GTest::gtest_main gust_warnings)
+  string(REPLACE ";" "," GUST_BUILT_APPS_DEFINE "${GUST_BUILT_APPS}")
+  target_compile_definitions(gust_cli_errors_tests PRIVATE GUST_APPS_DIR="${CMAKE_BINARY_DIR}/apps"
+    GUST_BUILT_APPS="${GUST_BUILT_APPS_DEFINE}" GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(gust_cli_errors_tests ${GUST_BUILT_APPS})
+  gtest_discover_tests(gust_cli_errors_tests PROPERTIES TIMEOUT 120)
+endif()
+
 if(TARGET gust_topic)
   add_executable(gust_topic_tests gust_topic_test.cpp)
   target_link_libraries(gust_topic_tests PRIVATE GTest::gtest_main gust_warnings)

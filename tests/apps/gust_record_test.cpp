@@ -93,9 +93,10 @@ TEST(GustBag, BadFilesExitNonZeroNamingTheProblem) {
   EXPECT_EQ(a.wait(20.0), 1) << a.output();
   EXPECT_NE(a.output().find(text), std::string::npos) << a.output();
   EXPECT_NE(a.output().find("not a Gust bag"), std::string::npos) << a.output();
+  // A file that does not exist is a command-line error: exit 2, naming it.
   ChildProcess b({GUST_BAG, "export", text + ".missing", "imu"}, "bag_bad_missing.log");
-  EXPECT_EQ(b.wait(20.0), 1) << b.output();
-  EXPECT_NE(b.output().find("no such file"), std::string::npos) << b.output();
+  EXPECT_EQ(b.wait(20.0), 2) << b.output();
+  EXPECT_NE(b.output().find("File does not exist: " + text + ".missing"), std::string::npos) << b.output();
   ChildProcess c({GUST_REPLAY, text}, "bag_bad_replay.log");
   EXPECT_EQ(c.wait(20.0), 1) << c.output();
   EXPECT_NE(c.output().find("not a Gust bag"), std::string::npos) << c.output();

@@ -87,6 +87,16 @@ TYPED_TEST(MessageTest, ErasedCdrBytesRoundTripAndCorruptBytesAreRefused) {
   if (bytes.size() > 8) {
     EXPECT_FALSE(deserialize_cdr(type, std::span<const uint8_t>(bytes.data(), bytes.size() / 2), &out));
   }
+  // Bytes left over, another encapsulation, or too short: refused, saying why.
+  std::vector<uint8_t> longer = bytes;
+  longer.insert(longer.end(), {1, 2, 3, 4, 5, 6, 7, 8});
+  EXPECT_NE(decode_problem(type, longer, &out).find("trailing data"), std::string::npos) << decode_problem(type, longer, &out);
+  std::vector<uint8_t> other = bytes;
+  other[1] = 0x07;
+  EXPECT_EQ(decode_problem(type, other, &out), "encapsulation 00 07 is not plain CDR (00 00 or 00 01)");
+  EXPECT_EQ(decode_problem(type, std::span<const uint8_t>(bytes.data(), 2), &out),
+            "2 bytes, less than the 4-byte CDR encapsulation header");
+  EXPECT_EQ(decode_problem(type, bytes, &out), "");
   int64_t stamp = 0;
   uint32_t seq = 0;
   if constexpr (requires(const TypeParam& t) { t.header(); }) {

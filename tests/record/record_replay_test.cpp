@@ -13,6 +13,7 @@
 #include "gust/record/recorder.hpp"
 #include "gust/record/replayer.hpp"
 #include "gust/sim/sim_component.hpp"
+#include "imu_bag.hpp"
 
 namespace gust::record {
 namespace {
@@ -171,22 +172,18 @@ TEST(RecordReplay, ReplayedSensorsGiveTheLiveRunsForcesExactly) {
   EXPECT_NEAR(decode(forces.back()).force().z(), -1.65, 0.2);
 }
 
-// A small recording of imu samples at 10 ms made by hand.
+// A small recording of imu samples at 10 ms; the third one cut to 6 bytes if asked.
 std::string imu_bag(const std::string& name, int n, bool corrupt_third = false) {
   const std::string path = temp_path(name);
-  BagWriterOptions wo;
-  wo.start_ns = 0;
-  BagWriter w(path, wo);
-  const int64_t t = w.add_topic("imu", message_type<msg::Imu>().name, "sensor");
-  for (int i = 0; i < n; ++i) {
-    msg::Imu m;
-    m.header(msgs::make_header(10 * kNsPerMs * (i + 1), static_cast<uint32_t>(i), "body"));
-    m.linear_acceleration().x(i);
+  std::map<int, std::vector<uint8_t>> garbage;
+  if (corrupt_third) {
+    msg::Imu third;
     std::vector<uint8_t> bytes;
-    EXPECT_TRUE(msgs::serialize_cdr(message_type<msg::Imu>(), &m, &bytes));
-    if (corrupt_third && i == 2) bytes.resize(6);
-    w.write(t, 10 * kNsPerMs * (i + 1), m.header().stamp_ns(), m.header().seq(), bytes);
+    EXPECT_TRUE(msgs::serialize_cdr(message_type<msg::Imu>(), &third, &bytes));
+    bytes.resize(6);
+    garbage[2] = bytes;
   }
+  testing::write_imu_bag(path, n, garbage);
   return path;
 }
 
@@ -228,6 +225,11 @@ TEST(Replayer, CorruptSamplesAreSkippedAndCountedUnknownTypesRefused) {
   EXPECT_EQ(n, 4);
   EXPECT_EQ(replayer.decode_errors(), 1u);
   EXPECT_TRUE(replayer.finished());
+  EXPECT_TRUE(replayer.failed());
+  EXPECT_EQ(replayer.error(), "");
+  EXPECT_EQ(replayer.failure(), "1 sample(s) did not decode and were skipped, the first: " + path +
+                                    ": row 3 (topic 'imu', receive_ns 30000000): truncated or corrupt CDR: does not "
+                                    "decode as gust::msg::Imu");
 
   const std::string alien = temp_path("alien.db");
   {

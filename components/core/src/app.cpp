@@ -15,6 +15,25 @@ extern "C" void on_stop_signal(int) { g_stop.store(true); }
 
 const char* version_string() { return GUST_VERSION_STRING; }
 
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version: printed, exit 0
+    std::string message = e.what();
+    // CLI11 reports a missing requirement before arguments it could not place: name those too.
+    if (e.get_name() != "ExtrasError") {
+      std::string extras;
+      for (const auto& a : app.remaining()) extras += " " + a;
+      if (!extras.empty()) message += "; not expected:" + extras;
+    }
+    std::cerr << app.get_name() << ": " << message << "\n"
+              << "Run with --help for more information.\n";
+    return 2;
+  }
+  return std::nullopt;
+}
+
 void add_common_options(CLI::App& app, AppOptions* o, bool with_config) {
   if (with_config)
     app.add_option("--config", o->config, "component configuration (YAML)")->check(CLI::ExistingFile);

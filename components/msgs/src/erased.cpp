@@ -4,6 +4,7 @@
 
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -49,18 +50,40 @@ bool serialize_cdr(const MessageType& type, const void* msg, std::vector<uint8_t
   return true;
 }
 
-bool deserialize_cdr(const MessageType& type, std::span<const uint8_t> bytes, void* msg) {
-  if (bytes.size() < 4) return false;
+std::string decode_problem(const MessageType& type, std::span<const uint8_t> bytes, void* msg) {
+  if (bytes.size() < 4)
+    return std::to_string(bytes.size()) + " bytes, less than the 4-byte CDR encapsulation header";
+  // Plain CDR, big or little endian: 00 00 / 00 01 (the options bytes are free).
+  if (bytes[0] != 0 || bytes[1] > 1) {
+    char hex[16];
+    std::snprintf(hex, sizeof(hex), "%02x %02x", bytes[0], bytes[1]);
+    return std::string("encapsulation ") + hex + " is not plain CDR (00 00 or 00 01)";
+  }
   auto& t = dds_type(type);
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
   std::copy(bytes.begin(), bytes.end(), payload.data);
   payload.length = static_cast<uint32_t>(bytes.size());
+  bool ok = false;
   try {
-    // fastcdr throws NotEnoughMemoryException on truncated input.
-    return t.deserialize(&payload, msg);
+    // fastcdr throws NotEnoughMemoryException on truncated input, BadParamException on
+    // impossible values (a bool byte other than 0 / 1, ...).
+    ok = t.deserialize(&payload, msg);
   } catch (const std::exception&) {
-    return false;
+    ok = false;
   }
+  if (!ok) return std::string("truncated or corrupt CDR: does not decode as ") + type.name;
+  // A sample re-serializes to exactly the bytes it came from (the recorder stores
+  // serialize_cdr output), so extra bytes mean the data is not this sample.
+  std::vector<uint8_t> again;
+  if (!serialize_cdr(type, msg, &again)) return std::string("decodes as ") + type.name + " but does not re-encode";
+  if (again.size() != bytes.size())
+    return std::to_string(bytes.size()) + " bytes, but the " + type.name + " they decode to is " +
+           std::to_string(again.size()) + " bytes (trailing data: garbage or another type)";
+  return {};
+}
+
+bool deserialize_cdr(const MessageType& type, std::span<const uint8_t> bytes, void* msg) {
+  return decode_problem(type, bytes, msg).empty();
 }
 
 bool header_of(const MessageType& type, const void* msg, int64_t* stamp_ns, uint32_t* seq) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <filesystem>
 
 namespace gust::record {
@@ -313,7 +314,7 @@ BagInfo BagReader::info() const {
 
 BagReader::Cursor BagReader::read(const BagQuery& q) const {
   std::string sql =
-      "SELECT topic_id, receive_ns, source_ns, seq, data FROM messages WHERE receive_ns >= ? AND receive_ns <= ?";
+      "SELECT topic_id, receive_ns, source_ns, seq, data, id FROM messages WHERE receive_ns >= ? AND receive_ns <= ?";
   if (!q.topic_ids.empty()) {
     sql += " AND topic_id IN (";
     for (size_t i = 0; i < q.topic_ids.size(); ++i) sql += (i ? "," : "") + std::to_string(q.topic_ids[i]);
@@ -331,7 +332,14 @@ BagReader::Cursor::~Cursor() {
   if (stmt_) sqlite3_finalize(stmt_);
 }
 
-BagReader::Cursor::Cursor(Cursor&& o) noexcept : reader_(o.reader_), stmt_(o.stmt_) { o.stmt_ = nullptr; }
+BagReader::Cursor::Cursor(Cursor&& o) noexcept
+    : reader_(o.reader_),
+      stmt_(o.stmt_),
+      rows_(o.rows_),
+      last_row_id_(o.last_row_id_),
+      last_receive_ns_(o.last_receive_ns_) {
+  o.stmt_ = nullptr;
+}
 
 bool BagReader::Cursor::next(BagMessage* out) {
   if (!stmt_) return false;
@@ -341,13 +349,27 @@ bool BagReader::Cursor::next(BagMessage* out) {
     stmt_ = nullptr;
     return false;
   }
-  if (rc != SQLITE_ROW) reader_->fail("corrupt data while reading: " + sqlite_error(reader_->db_));
+  if (rc != SQLITE_ROW) {
+    const std::string why = sqlite_error(reader_->db_);
+    sqlite3_finalize(stmt_);
+    stmt_ = nullptr;
+    if (rows_ == 0) reader_->fail("corrupt data before the first row read: " + why);
+    char at[160];
+    std::snprintf(at, sizeof(at), "after row %lld (%llu rows read; receive_ns %lld, %.3f s into the recording)",
+                  static_cast<long long>(last_row_id_), static_cast<unsigned long long>(rows_),
+                  static_cast<long long>(last_receive_ns_), to_sec(last_receive_ns_ - reader_->start_ns_));
+    reader_->fail(std::string("corrupt data ") + at + ": " + why);
+  }
+  out->row_id = sqlite3_column_int64(stmt_, 5);
   out->topic_id = sqlite3_column_int64(stmt_, 0);
   out->receive_ns = sqlite3_column_int64(stmt_, 1);
   out->source_ns = sqlite3_column_int64(stmt_, 2);
   out->seq = static_cast<uint32_t>(sqlite3_column_int64(stmt_, 3));
   const auto* p = static_cast<const uint8_t*>(sqlite3_column_blob(stmt_, 4));
   out->data.assign(p, p + sqlite3_column_bytes(stmt_, 4));
+  ++rows_;
+  last_row_id_ = out->row_id;
+  last_receive_ns_ = out->receive_ns;
   return true;
 }
 

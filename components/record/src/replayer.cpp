@@ -17,6 +17,16 @@ std::string ReplayOptions::validate() const {
 }
 
 
+std::string Replayer::failure() const {
+  std::string out = error_;
+  if (decode_errors_ > 0) {
+    if (!out.empty()) out += "; ";
+    out += std::to_string(decode_errors_) + " sample(s) did not decode and were skipped, the first: " +
+           first_decode_error_;
+  }
+  return out;
+}
+
 Replayer::Replayer(Bus& bus, const BagReader& reader, const ReplayOptions& options)
     : bus_(bus), reader_(reader), options_(options) {
   if (const std::string e = options_.validate(); !e.empty()) throw std::invalid_argument("replay: " + e);
@@ -97,15 +107,19 @@ size_t Replayer::publish_due(TimeNs now) {
   size_t n = 0;
   while (pending_ && due(next_.receive_ns) <= now) {
     Stream& s = streams_.at(next_.topic_id);
-    if (msgs::deserialize_cdr(*s.type, next_.data, s.sample.get())) {
+    const std::string why = msgs::decode_problem(*s.type, next_.data, s.sample.get());
+    if (why.empty()) {
       s.pub->publish(s.sample.get());
       ++published_;
       ++n;
     } else {
       ++decode_errors_;
-      if (warn_limiter_.allow(now))
-        spdlog::warn("replay: skipped a sample of '{}' that does not decode as {} ({} so far)", s.name, s.type->name,
-                     decode_errors_);
+      const BagTopic* t = reader_.topic_by_id(next_.topic_id);
+      const std::string what = reader_.path() + ": row " + std::to_string(next_.row_id) + " (topic '" +
+                               (t ? t->name : s.name) + "', receive_ns " + std::to_string(next_.receive_ns) +
+                               "): " + why;
+      if (first_decode_error_.empty()) first_decode_error_ = what;
+      if (warn_limiter_.allow(now)) spdlog::warn("replay: skipped {} ({} so far)", what, decode_errors_);
     }
     advance();
   }

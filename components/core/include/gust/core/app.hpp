@@ -1,11 +1,14 @@
-// What every apps/gust_<name> main() shares: the common flags, DDS bus options,
-// SIGINT/SIGTERM handling and the exit-code convention
-//   0 ok, 1 runtime failure, 2 bad config or command line.
+// What every apps/gust_<name> main() shares: the command-line parsing, the common
+// flags, DDS bus options, SIGINT/SIGTERM handling and the exit-code convention
+//   0 ok (also --help, --version), 1 runtime failure, 2 bad config or command line
+// (unknown flag, bad value, missing or nonexistent file, --domain out of range: never
+// CLI11's own codes 105-109, which gust_launch would take for a crash and restart).
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "gust/core/config.hpp"
@@ -22,6 +25,11 @@ struct AppOptions {
 };
 
 const char* version_string();
+
+// Parses the command line. nullopt: go on. Otherwise main() returns the code given:
+// 0 after printing --help or --version, 2 after "<app>: <what is wrong>" on stderr.
+//   if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 
 // --config, --vehicle, --domain, --dds-profile, --log-level, --version.
 void add_common_options(CLI::App& app, AppOptions* options, bool with_config = true);

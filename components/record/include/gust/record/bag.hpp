@@ -52,6 +52,7 @@ struct BagTopic {
 };
 
 struct BagMessage {
+  int64_t row_id = 0;  // messages.id: names the row in error reports
   int64_t topic_id = 0;
   TimeNs receive_ns = 0;
   TimeNs source_ns = 0;
@@ -160,7 +161,9 @@ class BagReader {
   BagInfo info() const;
 
   // Streams messages in receive order (ties by insertion). Throws BagError on corrupt
-  // data met on the way (what was handed out before stays valid).
+  // data met on the way, naming the file, the last row read and SQLite's reason ("...:
+  // corrupt data after row 1234 (receive_ns ..., 10.2 s into the recording): database
+  // disk image is malformed"); what was handed out before stays valid.
   class Cursor {
    public:
     ~Cursor();
@@ -175,6 +178,9 @@ class BagReader {
     Cursor(const BagReader* reader, sqlite3_stmt* stmt) : reader_(reader), stmt_(stmt) {}
     const BagReader* reader_;
     sqlite3_stmt* stmt_;
+    uint64_t rows_ = 0;  // handed out so far
+    int64_t last_row_id_ = 0;
+    TimeNs last_receive_ns_ = 0;
   };
   Cursor read(const BagQuery& query = {}) const;
 

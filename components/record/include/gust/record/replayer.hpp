@@ -10,8 +10,11 @@
 //                          time, so replayed inputs reach in-process components at the same
 //                          bus times and in the same order as in the recorded run, and the
 //                          outputs are identical on every run.
-// A sample that does not decode is skipped and counted; a type unknown to this build
-// fails at construction (BagError naming topic and type).
+// A sample that does not decode is skipped and counted (the first one is kept in
+// failure(): bag, row, topic, receive time and why); a read error (a corrupt page) ends
+// the replay after everything before it was published (error() names the bag, the last
+// row read and SQLite's reason). Either makes failed() true: gust_replay exits 1. A type
+// unknown to this build fails at construction (BagError naming topic and type).
 #pragma once
 
 #include <functional>
@@ -60,7 +63,13 @@ class Replayer {
   uint64_t published() const { return published_; }
   uint64_t decode_errors() const { return decode_errors_; }
   uint64_t loops() const { return loops_; }
+  // The read error that ended the replay early, "" if none.
   const std::string& error() const { return error_; }
+  // A read error or any sample that did not decode.
+  bool failed() const { return !error_.empty() || decode_errors_ > 0; }
+  // What failed, for the one final message: the read error and / or the count of
+  // undecodable samples with the first one named. "" when !failed().
+  std::string failure() const;
 
  private:
   struct Stream {
@@ -88,6 +97,7 @@ class Replayer {
   uint64_t decode_errors_ = 0;
   uint64_t loops_ = 0;
   std::string error_;
+  std::string first_decode_error_;
   RateLimiter warn_limiter_{kNsPerSec};
 };
 
