@@ -6,6 +6,10 @@
 // time (no setpoints arrive, so the autopilot holds the start pose), which measures the
 // simulator's speed and checks a scenario. The last stdout line with --json is one JSON
 // object: the run summary plus realtime_factor.
+// --duration S replaces the scenario's time limit. Over DDS the run always ends with
+// SIM_FINISHED on sim_events (at its end, or with end_reason "interrupted" on SIGINT /
+// SIGTERM), and the process waits up to 2 s for every matched reader to acknowledge it
+// before it tears its participant down.
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -50,9 +54,10 @@ int main(int argc, char** argv) {
     auto root = gust::load_config(opt.config);
     const auto config = gust::sim::SimComponentConfig::load(root);
     root.finish();
-    const auto scenario = gust::sim::load_scenario_file(
+    auto scenario = gust::sim::load_scenario_file(
         scenario_path, seed >= 0 ? std::optional<uint64_t>(static_cast<uint64_t>(seed)) : std::nullopt);
-    const double limit_s = duration_s > 0 ? duration_s : scenario.time_limit_s;
+    if (duration_s > 0) scenario.time_limit_s = duration_s;  // the run ends there, as at the time limit
+    const double limit_s = scenario.time_limit_s;
     const auto& stop = gust::install_stop_signals();
     std::string summary;
 
@@ -60,26 +65,32 @@ int main(int argc, char** argv) {
       gust::LockstepBus bus(opt.vehicle);
       gust::sim::SimComponent sim(bus, scenario, config, [&](const gust::sim::Summary&) { bus.stop(); });
       const auto t0 = std::chrono::steady_clock::now();
-      const gust::TimeNs end = gust::from_sec(limit_s);
+      const gust::TimeNs end = gust::from_sec(limit_s) + gust::kNsPerSec;  // margin: the sim ends at its limit
       // Chunks of 1 s simulated, so Ctrl-C and the progress line stay responsive.
       while (!stop && !sim.finished() && bus.now() < end) {
         bus.run_until(std::min(end, bus.now() + gust::kNsPerSec));
         if (bus.stopped()) break;
       }
+      if (stop) sim.end_run("interrupted");
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double sim_s = gust::to_sec(sim.simulator().time());
       summary = with_realtime_factor(sim.simulator().summary().to_json(), sim_s / std::max(wall, 1e-9));
       spdlog::info("lockstep: {:.1f} s simulated in {:.2f} s wall", sim_s, wall);
     } else {
       gust::DdsBus bus(gust::make_dds_options(opt, "gust_sim"));
-      // Linger after the end so the last events reach the other processes.
-      gust::sim::SimComponent sim(bus, scenario, config, [&](const gust::sim::Summary&) {
-        bus.timer(500 * gust::kNsPerMs, [&] { bus.stop(); });
-      });
-      spdlog::info("sim: scenario '{}' ({}), real time, domain {}, topics under {}/", scenario.name,
-                   scenario_path, opt.domain, opt.vehicle);
-      bus.timer(gust::from_sec(limit_s), [&] { bus.stop(); });
+      // The sim ends the run itself (goals, collision, landing, time limit), so SIM_FINISHED
+      // is always published before the bus stops.
+      gust::sim::SimComponent sim(bus, scenario, config, [&](const gust::sim::Summary&) { bus.stop(); });
+      spdlog::info("sim: scenario '{}' ({}), real time, {} s limit, domain {}, topics under {}/", scenario.name,
+                   scenario_path, limit_s, opt.domain, opt.vehicle);
       bus.spin(&stop);
+      if (!sim.finished()) sim.end_run("interrupted");  // SIGINT / SIGTERM
+      // SIM_FINISHED must reach every process that listens before the participant goes.
+      const int readers = sim.event_readers();
+      if (sim.wait_for_events_acknowledged(2 * gust::kNsPerSec))
+        spdlog::info("sim: SIM_FINISHED acknowledged by {} sim_events reader(s)", readers);
+      else
+        spdlog::warn("sim: SIM_FINISHED not acknowledged by all {} sim_events reader(s) within 2 s", readers);
       summary = sim.simulator().summary().to_json();
     }
     spdlog::info("summary: {}", summary);

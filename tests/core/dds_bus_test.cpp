@@ -1,4 +1,4 @@
-// DdsBus across two processes (domain ids 10-19, see tests/README.md).
+// DdsBus across two processes and two participants (domain ids 10-19, see tests/README.md).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -82,6 +82,26 @@ TEST(DdsBus, DiscoverySeesTheTopicsOfAnotherProcess) {
     return has("uav1/pong", "gust::msg::TrajectorySetpoint") && has("uav1/goal", "gust::msg::Goal") &&
            has("uav1/ping", "gust::msg::TrajectorySetpoint");
   }));
+}
+
+TEST(DdsBus, WaitForAcknowledgmentsReturnsOnceTheReaderHasTheSample) {
+  DdsBus writer_bus(options(16));
+  auto events = writer_bus.advertise<msg::SimEvent>("sim_events");
+  // No reader matched: nothing to wait for.
+  EXPECT_TRUE(events.wait_for_acknowledgments(kNsPerSec));
+  DdsBus reader_bus(options(16));
+  std::vector<std::string> got;
+  reader_bus.subscribe<msg::SimEvent>("sim_events", [&](const msg::SimEvent& e) { got.push_back(e.description()); });
+  ASSERT_TRUE(spin_for(writer_bus, 15.0, [&] { return events.matched() > 0; }));
+  msg::SimEvent e;
+  e.kind(msg::SIM_FINISHED);
+  e.description("done");
+  events.publish(e);
+  EXPECT_TRUE(events.wait_for_acknowledgments(2 * kNsPerSec));
+  // Acknowledged means in the reader's queue: the next spin hands it over.
+  reader_bus.spin_once(10 * kNsPerMs);
+  spin_for(reader_bus, 2.0, [&] { return !got.empty(); });
+  EXPECT_EQ(got, std::vector<std::string>{"done"});
 }
 
 TEST(DdsBus, TimersRunAtTheirPeriod) {

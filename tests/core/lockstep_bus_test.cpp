@@ -101,7 +101,9 @@ TEST(LockstepBus, TopicsAreNamespacedAndTypeChecked) {
   LockstepBus a("uav1");
   EXPECT_EQ(a.resolve("imu"), "uav1/imu");
   EXPECT_EQ(a.resolve("/clock"), "clock");
-  a.advertise<msg::Imu>("imu");
+  auto imu = a.advertise<msg::Imu>("imu");
+  // Delivery is lossless: nothing to wait for.
+  EXPECT_TRUE(imu.wait_for_acknowledgments(0));
   EXPECT_THROW(a.subscribe<msg::Goal>("imu", [](const msg::Goal&) {}), std::logic_error);
   EXPECT_THROW(a.timer(0, [] {}), std::invalid_argument);
 }

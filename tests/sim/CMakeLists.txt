@@ -18,3 +18,13 @@ if(TARGET gust_sim_component)
   target_compile_definitions(gust_sim_component_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(gust_sim_component_tests)
 endif()
+
+# gust_sim over DDS: SIM_FINISHED always arrives (domains 30-31).
+if(TARGET gust_sim)
+  add_executable(gust_sim_process_tests sim_process_test.cpp)
+  target_link_libraries(gust_sim_process_tests PRIVATE gust_dds gust_msgs GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_sim_process_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    GUST_SIM="$<TARGET_FILE:gust_sim>")
+  add_dependencies(gust_sim_process_tests gust_sim)
+  gtest_discover_tests(gust_sim_process_tests PROPERTIES TIMEOUT 180)
+endif()

@@ -123,6 +123,30 @@ TEST(SimComponent, ReportsTheEndOfTheRunWithTheSummary) {
   EXPECT_NE(events.back().summary_json().find("\"success\":true"), std::string::npos) << events.back().summary_json();
 }
 
+TEST(SimComponent, PublishesSimFinishedWhateverThePhaseOfItsTimer) {
+  // The step that ends the run can land up to one physics step past the timer tick (in
+  // real time the ticks fall anywhere): its FINISHED event still goes out.
+  for (double rate : {400.0, 333.0, 301.0, 299.0, 97.0}) {
+    SCOPED_TRACE("step_rate_hz " + std::to_string(rate));
+    LockstepBus bus;
+    SimComponentConfig config;
+    config.step_rate_hz = rate;
+    bool done = false;
+    SimComponent sim(bus, hover(2.0), config, [&](const Summary&) {
+      done = true;
+      bus.stop();
+    });
+    std::vector<msg::SimEvent> events;
+    bus.subscribe<msg::SimEvent>("sim_events", [&](const msg::SimEvent& e) { events.push_back(e); });
+    bus.run_until(10 * kNsPerSec);
+    ASSERT_TRUE(done);
+    bus.run_until(bus.now() + kNsPerMs);
+    ASSERT_FALSE(events.empty());
+    EXPECT_EQ(events.back().kind(), msg::SIM_FINISHED);
+    EXPECT_EQ(events.back().description(), "timeout");
+  }
+}
+
 TEST(SimComponentConfig, RejectsOutOfRangeRate) {
   auto root = ConfigNode::load_string("step_rate_hz: 5\n", "sim.yaml");
   try {

@@ -241,6 +241,26 @@ TEST(Simulator, FlyingIntoABoxIsACollisionAndFreezesTheVehicle) {
   }
 }
 
+TEST(Simulator, EndRunFinishesWithTheReasonOnce) {
+  Simulator sim(open_scenario("sensors: {depth: {enabled: false}}\n"));
+  sim.advance_to(from_sec(1.0));
+  sim.take_outputs();
+  sim.end_run("interrupted");
+  const SimOutputs out = sim.take_outputs();
+  ASSERT_EQ(out.events.size(), 1u);
+  EXPECT_EQ(out.events[0].kind, SimEvent::Kind::kFinished);
+  EXPECT_EQ(out.events[0].description, "interrupted");
+  EXPECT_NE(out.events[0].summary_json.find("\"end_reason\":\"interrupted\""), std::string::npos);
+  EXPECT_NE(out.events[0].summary_json.find("\"success\":false"), std::string::npos);
+  EXPECT_TRUE(sim.finished());
+  EXPECT_EQ(sim.summary().end_reason, "interrupted");
+  EXPECT_NEAR(sim.summary().sim_time_s, 1.0, 0.01);
+  // Once ended, nothing more.
+  sim.end_run("again");
+  EXPECT_TRUE(sim.take_outputs().events.empty());
+  EXPECT_EQ(sim.summary().end_reason, "interrupted");
+}
+
 TEST(Simulator, LeavingTheWorldIsACollision) {
   Simulator sim(open_scenario("sensors: {depth: {enabled: false}}\n"));
   const Eigen::Vector3d a(0, 0, 1.5), b(0, 0, 8);

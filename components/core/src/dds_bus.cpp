@@ -94,6 +94,12 @@ struct DdsBus::Impl : public dds::DomainParticipantListener {
       writer_->get_publication_matched_status(s);
       return s.current_count;
     }
+    bool wait_for_acknowledgments(TimeNs timeout) override {
+      const TimeNs t = std::max<TimeNs>(timeout, 0);
+      const eprosima::fastrtps::Duration_t max_wait(static_cast<int32_t>(t / kNsPerSec),
+                                                    static_cast<uint32_t>(t % kNsPerSec));
+      return writer_->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
+    }
 
    private:
     dds::DataWriter* writer_;

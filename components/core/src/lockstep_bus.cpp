@@ -9,6 +9,8 @@ class LockstepBus::LockstepPublisher final : public ErasedPublisher {
   LockstepPublisher(LockstepBus* bus, Topic* topic) : bus_(bus), topic_(topic) {}
   void publish(const void* msg) override { bus_->publish(*topic_, msg); }
   int matched() const override { return static_cast<int>(topic_->subs.size()); }
+  // Delivery is lossless and in-process: nothing to wait for.
+  bool wait_for_acknowledgments(TimeNs) override { return true; }
 
  private:
   LockstepBus* bus_;

@@ -69,11 +69,21 @@ void SimComponent::on_setpoint(const msg::TrajectorySetpoint& m) {
 void SimComponent::on_step() {
   if (finished_reported_) return;
   sim_.advance_to(bus_.now() - epoch_);
+  // The step that ends the run may end up to one physics step past now: release what it
+  // stamped (TIMEOUT / FINISHED among it) now, as nothing will be stepped after it.
+  if (sim_.finished()) sim_.advance_to(sim_.time());
   publish(sim_.take_outputs());
   if (sim_.finished() && !finished_reported_) {
     finished_reported_ = true;
     if (on_finished_) on_finished_(sim_.summary());
   }
+}
+
+void SimComponent::end_run(const std::string& reason) {
+  if (finished_reported_) return;
+  sim_.end_run(reason);
+  publish(sim_.take_outputs());
+  finished_reported_ = true;
 }
 
 void SimComponent::publish(const SimOutputs& out) {

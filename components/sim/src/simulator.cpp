@@ -155,6 +155,12 @@ void Simulator::finish(const std::string& reason) {
   emit(SimEvent::Kind::kFinished, reason);
 }
 
+void Simulator::end_run(const std::string& reason) {
+  if (finished_) return;
+  finish(reason);
+  release(t_);
+}
+
 void Simulator::check_events(const Clearance& c) {
   if (!frozen_) {
     if (!finished_) min_clearance_ = std::min(min_clearance_, c.distance);

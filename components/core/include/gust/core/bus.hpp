@@ -69,6 +69,11 @@ class ErasedPublisher {
   virtual void publish(const void* msg) = 0;
   // Subscribers currently matched (DDS) or registered (lockstep).
   virtual int matched() const = 0;
+  // Blocks until every matched reliable reader has acknowledged every sample written so
+  // far, at most `timeout`; true when they all have (at once when none is matched).
+  // For an app's shutdown (a final event that must arrive), never from a handler: it
+  // blocks the executor. LockstepBus: always true (delivery is lossless).
+  virtual bool wait_for_acknowledgments(TimeNs timeout) = 0;
 };
 
 template <class T>
@@ -78,6 +83,8 @@ class Publisher {
   explicit Publisher(std::unique_ptr<ErasedPublisher> impl) : impl_(std::move(impl)) {}
   void publish(const T& msg) { impl_->publish(&msg); }
   int matched() const { return impl_ ? impl_->matched() : 0; }
+  // See ErasedPublisher::wait_for_acknowledgments.
+  bool wait_for_acknowledgments(TimeNs timeout) { return impl_ ? impl_->wait_for_acknowledgments(timeout) : true; }
   explicit operator bool() const { return impl_ != nullptr; }
 
  private:

@@ -12,6 +12,9 @@
 //   are wall clock and in lockstep they are simulated time.
 // When the run ends (goal(s) reached, collision, landing, time limit) it publishes
 // SIM_FINISHED with the summary JSON and calls on_finished (the app stops its bus).
+// end_run() ends it from outside (gust_sim on SIGINT/SIGTERM: end_reason "interrupted"),
+// also with SIM_FINISHED. Before tearing the bus down the app calls
+// wait_for_events_acknowledged(): SIM_FINISHED then has reached every matched reader.
 #pragma once
 
 #include <functional>
@@ -37,6 +40,14 @@ class SimComponent {
 
   const Simulator& simulator() const { return sim_; }
   bool finished() const { return sim_.finished(); }
+  // Ends the run now if it is still going: publishes what was sampled and SIM_FINISHED
+  // (end_reason = reason). Does not call on_finished. From the app, between spins.
+  void end_run(const std::string& reason);
+  // Blocks until every matched reader of sim_events has acknowledged every event (so
+  // SIM_FINISHED), at most `timeout`; true if they all have. From the app after the bus
+  // stopped spinning, never from a handler.
+  bool wait_for_events_acknowledged(TimeNs timeout) { return event_pub_.wait_for_acknowledgments(timeout); }
+  int event_readers() const { return event_pub_.matched(); }
   uint64_t rejected_setpoints() const { return rejected_setpoints_; }
   // Simulated time 0 on the bus clock.
   TimeNs epoch() const { return epoch_; }

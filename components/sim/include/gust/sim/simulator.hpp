@@ -55,7 +55,7 @@ struct Summary {
   bool success = false;      // goals all reached (or, with no goals, time limit reached) without collision
   bool collision = false;
   bool finished = false;     // the run has ended
-  std::string end_reason;    // goal_reached | collision | landed | timeout | "" (running)
+  std::string end_reason;    // goal_reached | collision | landed | timeout | interrupted | "" (running)
   int goals_reached = 0;
   int goals_total = 0;
   double time_to_goal_s = std::numeric_limits<double>::quiet_NaN();  // s, last goal reached
@@ -87,6 +87,10 @@ class Simulator {
 
   Summary summary() const;
   bool finished() const { return finished_; }
+  // Ends the run now with `reason` as end_reason (e.g. "interrupted" when the process is
+  // stopped by a signal): the FINISHED event with the summary is in the next
+  // take_outputs(). No effect once the run has ended.
+  void end_run(const std::string& reason);
 
   TimeNs time() const { return t_; }
   TimeNs step_ns() const { return dt_ns_; }
