@@ -6,6 +6,7 @@ add_library(gust_sim_lib
   src/quadrotor.cpp
   src/scenario.cpp
   src/sensors.cpp
+  src/setpoint_guard.cpp
   src/simulator.cpp
   src/world.cpp
 )

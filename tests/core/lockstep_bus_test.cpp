@@ -153,4 +153,74 @@ TEST(LockstepBus, SameSeedGivesBitIdenticalOutputs) {
 }
 
 }  // namespace
+msg::TrajectorySetpoint setpoint_x(double x) {
+  msg::TrajectorySetpoint m;
+  m.position().x(x);
+  return m;
+}
+
+TEST(LockstepBus, ExclusiveTopicDeliversOnlyTheStrongestLiveWriter) {
+  ASSERT_EQ(message_type<msg::TrajectorySetpoint>().ownership, Ownership::kExclusive);
+  ASSERT_EQ(message_type<msg::TrajectorySetpoint>().ownership_deadline, 200 * kNsPerMs);
+  LockstepBus bus("uav1");
+  std::vector<double> got;
+  bus.subscribe<msg::TrajectorySetpoint>("trajectory_setpoint",
+                                         [&](const msg::TrajectorySetpoint& m) { got.push_back(m.position().x()); });
+  auto weak = bus.advertise<msg::TrajectorySetpoint>("trajectory_setpoint", AdvertiseOptions{{}, 1});
+  auto strong = std::make_unique<Publisher<msg::TrajectorySetpoint>>(
+      bus.advertise<msg::TrajectorySetpoint>("trajectory_setpoint", AdvertiseOptions{{}, 100}));
+  bool strong_on = true;
+  bus.timer(10 * kNsPerMs, [&] {
+    weak.publish(setpoint_x(1.0));
+    if (strong_on && strong) strong->publish(setpoint_x(2.0));
+  });
+  bus.run_until(kNsPerSec);
+  // The weak writer owned the topic until the strong one first wrote (same tick, later).
+  ASSERT_EQ(got.size(), 101u);
+  EXPECT_EQ(got.front(), 1.0);
+  for (size_t i = 1; i < got.size(); ++i) EXPECT_EQ(got[i], 2.0) << i;
+  EXPECT_EQ(bus.ownership_drops("trajectory_setpoint"), 99u);
+  // The strong writer falls silent: the weak one takes over once the strong one's last
+  // sample is older than the 200 ms deadline.
+  got.clear();
+  strong_on = false;
+  bus.run_until(2 * kNsPerSec);
+  ASSERT_EQ(got.size(), 80u);  // ticks at 1.21 .. 2.00 s
+  for (double x : got) EXPECT_EQ(x, 1.0);
+  // It writes again: it owns the topic again at once (the weak sample of the same tick
+  // went first and still got through).
+  got.clear();
+  strong_on = true;
+  bus.run_until(2 * kNsPerSec + 20 * kNsPerMs);
+  EXPECT_EQ(got, (std::vector<double>{1.0, 2.0, 2.0}));
+  // A strong writer that is gone (Publisher destroyed) owns nothing.
+  strong.reset();
+  got.clear();
+  bus.run_until(2 * kNsPerSec + 30 * kNsPerMs);
+  EXPECT_EQ(got, (std::vector<double>{1.0}));
+}
+
+TEST(LockstepBus, ExclusiveTopicAtEqualStrengthKeepsTheFirstWriter) {
+  LockstepBus bus("uav1");
+  std::vector<double> got;
+  bus.subscribe<msg::TrajectorySetpoint>("trajectory_setpoint",
+                                         [&](const msg::TrajectorySetpoint& m) { got.push_back(m.position().x()); });
+  auto second = bus.advertise<msg::TrajectorySetpoint>("trajectory_setpoint");
+  auto first = bus.advertise<msg::TrajectorySetpoint>("trajectory_setpoint");
+  first.publish(setpoint_x(1.0));  // first to write, though advertised second
+  second.publish(setpoint_x(2.0));
+  first.publish(setpoint_x(3.0));
+  bus.run_until(kNsPerMs);
+  EXPECT_EQ(got, (std::vector<double>{1.0, 3.0}));
+  // Shared topics deliver every writer.
+  std::vector<double> imu;
+  bus.subscribe<msg::Imu>("imu", [&](const msg::Imu& m) { imu.push_back(m.linear_acceleration().x()); });
+  auto a = bus.advertise<msg::Imu>("imu", AdvertiseOptions{{}, 5});
+  auto b = bus.advertise<msg::Imu>("imu");
+  a.publish(imu_at(0, 1.0));
+  b.publish(imu_at(0, 2.0));
+  bus.run_until(2 * kNsPerMs);
+  EXPECT_EQ(imu, (std::vector<double>{1.0, 2.0}));
+}
+
 }  // namespace gust

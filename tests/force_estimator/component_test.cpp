@@ -81,6 +81,7 @@ RunRecord run_stack(const sim::Scenario& s, double duration_s, bool inject = fal
       m.acceleration(msgs::to_msg(sp.acceleration));
       m.yaw(sp.yaw);
       m.yaw_rate(sp.yaw_rate);
+      m.source_id(msgs::kNmpcSetpointSource);  // the sim flies the accepted source only
       sp_pub.publish(m);
     });
   }

@@ -4,6 +4,7 @@ add_executable(gust_sim_tests
   quadrotor_test.cpp
   scenario_test.cpp
   sensors_test.cpp
+  setpoint_guard_test.cpp
   simulator_test.cpp
   world_test.cpp
 )

@@ -68,33 +68,46 @@ TEST(Autopilot, TiltIsLimited) {
   }
 }
 
-TEST(Autopilot, ReferenceLifeTrackHoldLand) {
+TEST(Autopilot, ReferenceLifeTrackHoldLandAsCommanded) {
   Fixture f;
   Autopilot ap(f.params, f.vehicle, {0, 0, 1}, 0);
+  EXPECT_EQ(ap.mode(), AutopilotMode::kHoldStart);
   Setpoint sp;
   sp.stamp = from_sec(1.0);
   sp.position = {1, 0, 2};
   sp.velocity = {1, 0, 0};
   sp.yaw = 0.5;
   ap.accept(sp, from_sec(1.0));
-  EXPECT_EQ(ap.mode(from_sec(1.1)), AutopilotMode::kTracking);
+  EXPECT_EQ(ap.mode(), AutopilotMode::kTracking);
   EXPECT_NEAR(ap.reference(from_sec(1.1)).position.x(), 1.1, 1e-9);  // extrapolated
-  EXPECT_EQ(ap.mode(from_sec(1.3)), AutopilotMode::kHold);
+  // Extrapolated by at most max_extrapolation_s, and no timeout of its own.
+  EXPECT_NEAR(ap.reference(from_sec(9.0)).position.x(), 1.2, 1e-9);
+  EXPECT_EQ(ap.mode(), AutopilotMode::kTracking);
+  ap.hold(from_sec(1.5));
+  EXPECT_EQ(ap.mode(), AutopilotMode::kHold);
   const Reference hold = ap.reference(from_sec(2.0));
-  EXPECT_NEAR(hold.position.x(), 1.2, 1e-9);  // where the reference was at expiry
+  EXPECT_NEAR(hold.position.x(), 1.2, 1e-9);  // the reference when the hold began
   EXPECT_EQ(hold.velocity, Eigen::Vector3d::Zero());
-  EXPECT_EQ(ap.mode(from_sec(4.1)), AutopilotMode::kLanding);
+  ap.land(from_sec(4.0));
+  EXPECT_EQ(ap.mode(), AutopilotMode::kLanding);
   const Reference land = ap.reference(from_sec(5.0));
+  EXPECT_NEAR(land.position.x(), 1.2, 1e-9);
   EXPECT_NEAR(land.position.z(), 2.0 - 0.5 * 1.0, 1e-9);
   EXPECT_NEAR(land.velocity.z(), -0.5, 1e-12);
   EXPECT_NEAR(land.yaw, 0.5, 1e-12);
+  // A setpoint before touchdown resumes tracking.
+  ap.accept(sp, from_sec(5.0));
+  EXPECT_EQ(ap.mode(), AutopilotMode::kTracking);
+  ap.land(from_sec(5.5));  // from tracking: holds the reference of 5.5 s and descends
+  EXPECT_NEAR(ap.reference(from_sec(6.5)).position.z(), 1.5, 1e-9);
   ap.set_landed();
-  EXPECT_EQ(ap.mode(from_sec(5.0)), AutopilotMode::kLanded);
-  const AutopilotOutput out = ap.update(f.hover_state({1.2, 0, 0.13}), from_sec(5.0), 1e-3);
+  EXPECT_EQ(ap.mode(), AutopilotMode::kLanded);
+  const AutopilotOutput out = ap.update(f.hover_state({1.2, 0, 0.13}), from_sec(7.0), 1e-3);
   EXPECT_EQ(out.rotor_speed_cmd, Eigen::Vector4d::Constant(f.vehicle.rotor_speed_min));
-  // A landed vehicle ignores new setpoints.
-  ap.accept(sp, from_sec(6.0));
-  EXPECT_EQ(ap.mode(from_sec(6.0)), AutopilotMode::kLanded);
+  // A landed vehicle ignores new setpoints and commands.
+  ap.accept(sp, from_sec(8.0));
+  ap.hold(from_sec(8.0));
+  EXPECT_EQ(ap.mode(), AutopilotMode::kLanded);
 }
 
 TEST(Autopilot, ObserverEstimatesAConstantResidual) {
@@ -152,7 +165,7 @@ TEST(Autopilot, RejectsInvalidParameters) {
   p.kp = {1, -1, 1};
   EXPECT_THROW(Autopilot(p, v, {0, 0, 1}, 0), std::invalid_argument);
   p = AutopilotParams{};
-  p.land_timeout_s = 0.1;
+  p.max_extrapolation_s = 0.0;
   EXPECT_THROW(Autopilot(p, v, {0, 0, 1}, 0), std::invalid_argument);
 }
 

@@ -64,6 +64,7 @@ TEST(SimComponent, FollowsSetpointsAndRejectsNonFiniteOnes) {
     sp.header().stamp_ns(bus.now());
     sp.position().x(poison ? std::nan("") : 1.0);
     sp.position().z(1.5);
+    sp.source_id("nmpc");
     sp_pub.publish(sp);
   });
   bus.run_until(6 * kNsPerSec);
@@ -74,6 +75,7 @@ TEST(SimComponent, FollowsSetpointsAndRejectsNonFiniteOnes) {
   poison = true;
   bus.run_until(7 * kNsPerSec);
   EXPECT_GE(sim.rejected_setpoints(), 90u);
+  EXPECT_EQ(sim.guard().rejected(RejectReason::kNonFinite), sim.rejected_setpoints());
   // The autopilot holds: no NaN reached the vehicle.
   EXPECT_TRUE(std::isfinite(truth.samples.back().position().x()));
   EXPECT_NEAR(truth.samples.back().position().x(), 1.0, 0.1);
@@ -121,6 +123,153 @@ TEST(SimComponent, ReportsTheEndOfTheRunWithTheSummary) {
   ASSERT_FALSE(events.empty());
   EXPECT_EQ(events.back().kind(), msg::SIM_FINISHED);
   EXPECT_NE(events.back().summary_json().find("\"success\":true"), std::string::npos) << events.back().summary_json();
+}
+
+// A plausible setpoint from the accepted source: hold (x, 0, z).
+msg::TrajectorySetpoint nmpc_setpoint(TimeNs stamp, double x, double z) {
+  msg::TrajectorySetpoint sp;
+  sp.header().stamp_ns(stamp);
+  sp.position().x(x);
+  sp.position().z(z);
+  sp.source_id(msgs::kNmpcSetpointSource);
+  return sp;
+}
+
+// Issue 20: a second trajectory_setpoint writer sending zeros next to the NMPC's stream.
+// Before, the sim flew both streams and hit the ground about 2 s later.
+TEST(SimComponent, IgnoresARoguePublisherOfZerosNextToTheCommandingStream) {
+  LockstepBus bus;
+  SimComponent sim(bus, hover(), SimComponentConfig{});
+  Recorder<msg::GroundTruth> truth(bus, "ground_truth");
+  Recorder<msg::SimEvent> events(bus, "sim_events");
+  auto legit = bus.advertise<msg::TrajectorySetpoint>("trajectory_setpoint",
+                                                      AdvertiseOptions{{}, msgs::kNmpcSetpointStrength});
+  auto rogue = bus.advertise<msg::TrajectorySetpoint>("trajectory_setpoint");  // strength 0, no source
+  bus.timer(10 * kNsPerMs, [&] {
+    legit.publish(nmpc_setpoint(bus.now(), 0.5, 1.5));
+    rogue.publish(msg::TrajectorySetpoint{});  // all zeros
+  });
+  bus.run_until(8 * kNsPerSec);
+  EXPECT_FALSE(sim.finished()) << sim.simulator().summary().to_json();
+  EXPECT_FALSE(sim.simulator().summary().collision);
+  EXPECT_NEAR(truth.samples.back().position().x(), 0.5, 0.05);
+  EXPECT_NEAR(truth.samples.back().position().z(), 1.5, 0.05);
+  double min_z = 1e9;
+  for (const auto& m : truth.samples) min_z = std::min(min_z, m.position().z());
+  EXPECT_GT(min_z, 1.15);
+  // Exclusive ownership kept the rogue's samples from the sim altogether.
+  EXPECT_EQ(bus.ownership_drops("trajectory_setpoint"), 800u);
+  EXPECT_EQ(sim.rejected_setpoints(), 0u);
+  for (const auto& e : events.samples)
+    EXPECT_NE(e.kind(), msg::SIM_FAILSAFE_HOLD) << e.description();
+}
+
+// Without ownership (the rogue is the only writer, or the strongest), the guard still
+// refuses it: zeros have no source, a stale stamp and a position under the geofence.
+TEST(SimComponent, RejectsARogueStreamThatOwnsTheTopicAndFailsSafe) {
+  LockstepBus bus;
+  SimComponent sim(bus, hover(30.0), SimComponentConfig{});
+  Recorder<msg::GroundTruth> truth(bus, "ground_truth");
+  Recorder<msg::SimEvent> events(bus, "sim_events");
+  auto legit = bus.advertise<msg::TrajectorySetpoint>("trajectory_setpoint", AdvertiseOptions{{}, 10});
+  auto rogue = bus.advertise<msg::TrajectorySetpoint>("trajectory_setpoint", AdvertiseOptions{{}, 1000});
+  bool legit_on = true, rogue_on = false;
+  std::string rogue_source;
+  bus.timer(10 * kNsPerMs, [&] {
+    if (legit_on) legit.publish(nmpc_setpoint(bus.now(), 0.5, 1.5));
+    msg::TrajectorySetpoint zeros;
+    zeros.source_id(rogue_source);
+    if (rogue_on) rogue.publish(zeros);
+  });
+  bus.run_until(3 * kNsPerSec);
+  EXPECT_NEAR(truth.samples.back().position().x(), 0.5, 0.05);
+  // The stronger rogue takes the topic (from its first sample at 3.01 s, after the legit
+  // one of that tick): every sample of it is rejected, which is setpoint loss: hold at
+  // 3.51 s, land 5 s later, down before the time limit, no collision.
+  rogue_on = true;
+  bus.run_until(6 * kNsPerSec);
+  EXPECT_EQ(sim.guard().rejected(RejectReason::kWrongSource), 300u);
+  EXPECT_EQ(sim.guard().state(), FailsafeState::kHold);
+  EXPECT_NEAR(truth.samples.back().position().x(), 0.5, 0.05);
+  EXPECT_NEAR(truth.samples.back().position().z(), 1.5, 0.05);
+  rogue_source = "nmpc";  // the right name does not help: stale stamp (0)
+  bus.run_until(7 * kNsPerSec);
+  EXPECT_EQ(sim.guard().rejected(RejectReason::kStaleStamp), 100u);
+  bus.run_until(20 * kNsPerSec);
+  EXPECT_TRUE(sim.finished());
+  const Summary s = sim.simulator().summary();
+  EXPECT_EQ(s.end_reason, "landed") << s.to_json();
+  EXPECT_FALSE(s.collision);
+  std::vector<std::pair<msg::SimEventKind, TimeNs>> failsafe;
+  for (const auto& e : events.samples)
+    if (e.kind() == msg::SIM_TRACKING || e.kind() == msg::SIM_FAILSAFE_HOLD || e.kind() == msg::SIM_FAILSAFE_LAND)
+      failsafe.emplace_back(e.kind(), e.header().stamp_ns());
+  // Stamps: the first physics step (1 ms) at or after the transition.
+  const std::vector<std::pair<msg::SimEventKind, TimeNs>> expected{
+      {msg::SIM_TRACKING, 10 * kNsPerMs}, {msg::SIM_FAILSAFE_HOLD, from_sec(3.51)}, {msg::SIM_FAILSAFE_LAND, from_sec(8.51)}};
+  EXPECT_EQ(failsafe, expected);
+}
+
+TEST(SimComponent, ResumesTrackingWhenTheStreamReturnsBeforeTouchdown) {
+  LockstepBus bus;
+  SimComponent sim(bus, hover(), SimComponentConfig{});
+  Recorder<msg::GroundTruth> truth(bus, "ground_truth");
+  Recorder<msg::SimEvent> events(bus, "sim_events");
+  auto pub = bus.advertise<msg::TrajectorySetpoint>("trajectory_setpoint");
+  bool on = true;
+  bus.timer(10 * kNsPerMs, [&] {
+    if (on) pub.publish(nmpc_setpoint(bus.now(), 0.0, 1.5));
+  });
+  bus.run_until(2 * kNsPerSec);
+  on = false;
+  bus.run_until(from_sec(8.5));  // hold at 2.5 s, land at 7.5 s: 0.5 m/s down for 1 s
+  EXPECT_EQ(sim.guard().state(), FailsafeState::kLand);
+  EXPECT_LT(truth.samples.back().position().z(), 1.2);
+  on = true;
+  bus.run_until(from_sec(12.0));
+  EXPECT_EQ(sim.guard().state(), FailsafeState::kTracking);
+  EXPECT_FALSE(sim.finished());
+  EXPECT_NEAR(truth.samples.back().position().z(), 1.5, 0.05);
+  ASSERT_FALSE(events.samples.empty());
+  EXPECT_EQ(events.samples.back().kind(), msg::SIM_TRACKING);
+  EXPECT_EQ(events.samples.back().description(), "accepted setpoints again from 'nmpc': tracking");
+}
+
+TEST(SimComponentConfig, LoadsTheSetpointGuardSection) {
+  auto root = ConfigNode::load_string("setpoint_guard: {accepted_source: backup, land_timeout_s: 2}\n", "sim.yaml");
+  const auto c = SimComponentConfig::load(root);
+  root.finish();
+  EXPECT_EQ(c.setpoint_guard.accepted_source, "backup");
+  EXPECT_EQ(c.setpoint_guard.land_timeout_s, 2.0);
+  auto bad = ConfigNode::load_string("setpoint_guard: {max_speed_mps: -1}\n", "sim.yaml");
+  try {
+    SimComponentConfig::load(bad);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sim.yaml: key 'setpoint_guard.max_speed_mps': -1 must be > 0"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SimComponentConfig, TheShippedFileHoldsTheDefaults) {
+  auto root = ConfigNode::load_file(GUST_SOURCE_DIR "/config/sim.yaml");
+  const auto c = SimComponentConfig::load(root);
+  root.finish();
+  const SimComponentConfig d;
+  const SetpointGuardConfig& g = c.setpoint_guard;
+  const SetpointGuardConfig& e = d.setpoint_guard;
+  EXPECT_EQ(c.step_rate_hz, d.step_rate_hz);
+  EXPECT_EQ(g.accepted_source, e.accepted_source);
+  for (auto f : {&SetpointGuardConfig::setpoint_timeout_s, &SetpointGuardConfig::land_timeout_s,
+                 &SetpointGuardConfig::max_stamp_lead_s, &SetpointGuardConfig::max_stamp_age_s,
+                 &SetpointGuardConfig::max_position_jump_m, &SetpointGuardConfig::max_distance_from_vehicle_m,
+                 &SetpointGuardConfig::max_speed_mps, &SetpointGuardConfig::max_acceleration_mps2,
+                 &SetpointGuardConfig::max_yaw_rate_radps, &SetpointGuardConfig::max_tilt_deg,
+                 &SetpointGuardConfig::min_thrust_mps2, &SetpointGuardConfig::max_thrust_mps2,
+                 &SetpointGuardConfig::geofence_margin_m})
+    EXPECT_EQ(g.*f, e.*f);
+  EXPECT_FALSE(g.geofence.has_value());
 }
 
 TEST(SimComponentConfig, RejectsOutOfRangeRate) {

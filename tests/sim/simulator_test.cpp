@@ -285,24 +285,35 @@ TEST(Simulator, GoalReachedEndsTheRunWithMetrics) {
     EXPECT_NE(j.find(key), std::string::npos) << key << " in " << j;
 }
 
-TEST(Simulator, HoldsAfterSetpointLossThenLands) {
+TEST(Simulator, HoldsThenLandsAsCommanded) {
   Simulator sim(open_scenario("sensors: {depth: {enabled: false}}\n"));
   const Eigen::Vector3d a(0, 0, 1.5), b(10, 0, 1.5);
   SimOutputs all;
-  // Setpoints for 2 s (moving at 1 m/s), then silence.
-  fly(&sim, 2.0, [&](TimeNs t) { return std::optional<Setpoint>(line_setpoint(a, b, 1.0, 0.0, t)); });
+  // Setpoints for 2 s (moving at 1 m/s), then silence: no timeout of its own.
+  fly(&sim, 2.0, [&](TimeNs t) { return std::optional<Setpoint>(line_setpoint(a, b, 1.0, 0.0, t)); }, &all);
   EXPECT_EQ(sim.last_command().mode, AutopilotMode::kTracking);
-  fly(&sim, 4.5, no_setpoints);
+  sim.command_hold(from_sec(2.5), "test hold");
+  fly(&sim, 4.5, no_setpoints, &all);
   EXPECT_EQ(sim.last_command().mode, AutopilotMode::kHold);
-  // Held where the reference was 0.2 s after the last setpoint (~1.99 + 0.2 m).
+  // Held where the extrapolated reference stopped, 0.2 s after the last setpoint (~1.99 + 0.2 m).
   EXPECT_NEAR(sim.truth().position.x(), 2.19, 0.05);
   EXPECT_NEAR(sim.truth().velocity.norm(), 0.0, 0.02);
-  // Landing starts 3 s after the last setpoint and descends at 0.5 m/s.
+  // Landing descends at 0.5 m/s to touchdown.
+  sim.command_land(from_sec(4.5), "test land");
   fly(&sim, 12.0, no_setpoints, &all);
   EXPECT_EQ(sim.last_command().mode, AutopilotMode::kLanded);
+  EXPECT_TRUE(sim.landed());
   EXPECT_FALSE(has_event(all, SimEvent::Kind::kCollision));
   EXPECT_EQ(sim.summary().end_reason, "landed");
   EXPECT_NEAR(sim.truth().position.z(), 0.13, 0.02);
+  // The commands' events, at the first physics step at or after their time.
+  std::vector<std::pair<SimEvent::Kind, TimeNs>> failsafe;
+  for (const auto& e : all.events)
+    if (e.kind == SimEvent::Kind::kFailsafeHold || e.kind == SimEvent::Kind::kFailsafeLand)
+      failsafe.emplace_back(e.kind, e.stamp);
+  const std::vector<std::pair<SimEvent::Kind, TimeNs>> expected{{SimEvent::Kind::kFailsafeHold, from_sec(2.5)},
+                                                                {SimEvent::Kind::kFailsafeLand, from_sec(4.5)}};
+  EXPECT_EQ(failsafe, expected);
 }
 
 TEST(Simulator, PoseLatencyDelaysAvailabilityNotTheStamp) {

@@ -14,6 +14,16 @@ const char* to_string(QosClass q) {
   return "?";
 }
 
+const char* to_string(Ownership o) {
+  switch (o) {
+    case Ownership::kShared:
+      return "shared";
+    case Ownership::kExclusive:
+      return "exclusive";
+  }
+  return "?";
+}
+
 std::string Bus::resolve(const std::string& topic) const {
   if (!topic.empty() && topic.front() == '/') return topic.substr(1);
   if (vehicle_.empty()) return topic;

@@ -14,6 +14,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/dds/topic/qos/TopicQos.hpp>
 #include <fstream>
 #include <stdexcept>
 
@@ -62,6 +63,18 @@ void apply_class(QosClass c, Qos* q) {
   }
   q->endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+}
+
+// Exclusive ownership of the type (Bus: Ownership): the kind on every endpoint (DDS only
+// matches readers and writers of one kind), the strength on writers, the deadline on both
+// (a writer offers what the reader requests, so they match).
+template <class Qos>
+void apply_ownership(const MessageType& type, Qos* q) {
+  if (type.ownership != Ownership::kExclusive) return;
+  q->ownership().kind = dds::EXCLUSIVE_OWNERSHIP_QOS;
+  if (type.ownership_deadline > 0)
+    q->deadline().period = eprosima::fastrtps::Duration_t(static_cast<int32_t>(type.ownership_deadline / kNsPerSec),
+                                                          static_cast<uint32_t>(type.ownership_deadline % kNsPerSec));
 }
 
 }  // namespace
@@ -174,7 +187,9 @@ struct DdsBus::Impl : public dds::DomainParticipantListener {
                                " but it carries " + it->second->get_type_name());
       return it->second;
     }
-    dds::Topic* t = participant->create_topic(spec.name, tname, dds::TOPIC_QOS_DEFAULT);
+    dds::TopicQos tq = dds::TOPIC_QOS_DEFAULT;
+    apply_ownership(*spec.type, &tq);
+    dds::Topic* t = participant->create_topic(spec.name, tname, tq);
     if (!t) throw std::runtime_error("DdsBus: cannot create topic '" + spec.name + "'");
     topics.emplace(spec.name, t);
     return t;
@@ -241,6 +256,9 @@ std::unique_ptr<ErasedPublisher> DdsBus::advertise_untyped(const TopicSpec& spec
   dds::Topic* t = impl_->topic_for(spec);
   dds::DataWriterQos q = impl_->writer_base;
   apply_class(spec.qos, &q);
+  apply_ownership(*spec.type, &q);
+  if (spec.type->ownership == Ownership::kExclusive)
+    q.ownership_strength().value = static_cast<uint32_t>(std::max<int32_t>(spec.ownership_strength, 0));
   dds::DataWriter* w = impl_->publisher->create_datawriter(t, q);
   if (!w) throw std::runtime_error("DdsBus: cannot create writer on '" + spec.name + "'");
   return std::make_unique<Impl::Writer>(w);
@@ -254,6 +272,7 @@ void DdsBus::subscribe_untyped(const TopicSpec& spec, ErasedHandler handler) {
   r->handler = std::move(handler);
   dds::DataReaderQos q = impl_->reader_base;
   apply_class(spec.qos, &q);
+  apply_ownership(*spec.type, &q);
   r->reader = impl_->subscriber->create_datareader(t, q, r.get(), dds::StatusMask::data_available());
   if (!r->reader) throw std::runtime_error("DdsBus: cannot create reader on '" + spec.name + "'");
   impl_->readers.push_back(std::move(r));

@@ -6,13 +6,18 @@ namespace gust {
 
 class LockstepBus::LockstepPublisher final : public ErasedPublisher {
  public:
-  LockstepPublisher(LockstepBus* bus, Topic* topic) : bus_(bus), topic_(topic) {}
-  void publish(const void* msg) override { bus_->publish(*topic_, msg); }
+  LockstepPublisher(LockstepBus* bus, Topic* topic, int32_t strength)
+      : bus_(bus), topic_(topic), writer_(static_cast<int>(topic->writers.size())) {
+    topic_->writers.push_back(Writer{strength, true, false, 0});
+  }
+  ~LockstepPublisher() override { topic_->writers[static_cast<size_t>(writer_)].advertised = false; }
+  void publish(const void* msg) override { bus_->publish(*topic_, writer_, msg); }
   int matched() const override { return static_cast<int>(topic_->subs.size()); }
 
  private:
   LockstepBus* bus_;
   Topic* topic_;
+  int writer_;
 };
 
 LockstepBus::LockstepBus(std::string vehicle, TimeNs start_time)
@@ -57,7 +62,7 @@ void LockstepBus::schedule_at(TimeNs t, std::function<void()> handler) {
 }
 
 std::unique_ptr<ErasedPublisher> LockstepBus::advertise_untyped(const TopicSpec& spec) {
-  return std::make_unique<LockstepPublisher>(this, &typed_topic(spec));
+  return std::make_unique<LockstepPublisher>(this, &typed_topic(spec), spec.ownership_strength);
 }
 
 void LockstepBus::subscribe_untyped(const TopicSpec& spec, ErasedHandler handler) {
@@ -83,13 +88,36 @@ uint64_t LockstepBus::published(const std::string& name) const {
   return it == topics_.end() ? 0 : it->second->published;
 }
 
+uint64_t LockstepBus::ownership_drops(const std::string& name) const {
+  auto it = topics_.find(resolve(name));
+  return it == topics_.end() ? 0 : it->second->ownership_drops;
+}
+
+bool LockstepBus::owns(Topic& t, int writer) {
+  Writer& w = t.writers[static_cast<size_t>(writer)];
+  w.has_written = true;
+  w.last_write = now_;
+  if (t.owner != writer && t.owner >= 0) {
+    const Writer& o = t.writers[static_cast<size_t>(t.owner)];
+    const TimeNs deadline = t.type->ownership_deadline;
+    const bool owner_live = o.advertised && o.has_written && (deadline <= 0 || now_ - o.last_write <= deadline);
+    if (owner_live && o.strength >= w.strength) return false;
+  }
+  t.owner = writer;
+  return true;
+}
+
 void LockstepBus::push(Event e) {
   e.seq = next_seq_++;
   queue_.push(std::move(e));
 }
 
-void LockstepBus::publish(Topic& t, const void* msg) {
+void LockstepBus::publish(Topic& t, int writer, const void* msg) {
   ++t.published;
+  if (t.type->ownership == Ownership::kExclusive && !owns(t, writer)) {
+    ++t.ownership_drops;
+    return;
+  }
   if (t.subs.empty() && !t.latched) return;
   // One copy shared by every subscriber: handlers see it as const.
   const MessageType* type = t.type;

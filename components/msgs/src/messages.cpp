@@ -14,11 +14,13 @@ namespace gust {
 namespace {
 
 template <class T, class PubSub>
-MessageType make_type(QosClass qos) {
+MessageType make_type(QosClass qos, Ownership ownership, TimeNs ownership_deadline) {
   static const PubSub probe;  // the DDS type name exactly as fastddsgen spells it
   return MessageType{
       probe.getName(),
       qos,
+      ownership,
+      ownership_deadline,
       []() -> void* { return new T(); },
       [](void* p) { delete static_cast<T*>(p); },
       [](const void* from, void* to) { *static_cast<T*>(to) = *static_cast<const T*>(from); },
@@ -44,13 +46,25 @@ constexpr QosClass default_qos() {
   }
 }
 
+// Setpoints have one commanding writer at a time (ARCHITECTURE.md): exclusive ownership,
+// and a writer silent for 200 ms (20 periods at 100 Hz) loses it to the next strongest.
+template <class T>
+constexpr Ownership default_ownership() {
+  return std::is_same_v<T, msg::TrajectorySetpoint> ? Ownership::kExclusive : Ownership::kShared;
+}
+template <class T>
+constexpr TimeNs default_ownership_deadline() {
+  return std::is_same_v<T, msg::TrajectorySetpoint> ? 200 * kNsPerMs : 0;
+}
+
 }  // namespace
 
-#define GUST_DEFINE_MESSAGE_TYPE(T)                                                        \
-  template <>                                                                              \
-  const MessageType& message_type<msg::T>() {                                              \
-    static const MessageType type = make_type<msg::T, msg::T##PubSubType>(default_qos<msg::T>()); \
-    return type;                                                                           \
+#define GUST_DEFINE_MESSAGE_TYPE(T)                                                                   \
+  template <>                                                                                         \
+  const MessageType& message_type<msg::T>() {                                                         \
+    static const MessageType type = make_type<msg::T, msg::T##PubSubType>(                            \
+        default_qos<msg::T>(), default_ownership<msg::T>(), default_ownership_deadline<msg::T>()); \
+    return type;                                                                                      \
   }
 GUST_MESSAGE_TYPES(GUST_DEFINE_MESSAGE_TYPE)
 #undef GUST_DEFINE_MESSAGE_TYPE

@@ -89,7 +89,8 @@ NmpcComponent::NmpcComponent(Bus& bus, const NmpcComponentConfig& config)
       config_(checked(config)),
       solver_(config_.nmpc),
       dead_band_(config_.force_dead_band, config_.force_dead_band_hysteresis) {
-  setpoint_pub_ = bus_.advertise<msg::TrajectorySetpoint>("trajectory_setpoint");
+  setpoint_pub_ = bus_.advertise<msg::TrajectorySetpoint>("trajectory_setpoint",
+                                                          AdvertiseOptions{{}, msgs::kNmpcSetpointStrength});
   prediction_pub_ = bus_.advertise<msg::NmpcPrediction>("nmpc_prediction");
   status_pub_ = bus_.advertise<msg::NmpcStatus>("nmpc_status");
   bus_.subscribe<msg::Odometry>("odometry", [this](const msg::Odometry& m) { on_odometry(m); });
@@ -472,6 +473,7 @@ void NmpcComponent::on_setpoint_tick() {
   const double tau = std::max(0.0, to_sec(now - prediction_t0_));
   msg::TrajectorySetpoint sp;
   sp.header(msgs::make_header(now, setpoint_seq_++, "world"));
+  sp.source_id(msgs::kNmpcSetpointSource);
   if (tau >= horizon) {
     // Past the prediction (odometry lost): rest at its last stage against the known force.
     const State& x = prediction_.x[kN];

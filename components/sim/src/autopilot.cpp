@@ -26,59 +26,64 @@ Autopilot::Autopilot(const AutopilotParams& params, const VehicleParams& vehicle
   if (!(params.max_tilt_deg > 0 && params.max_tilt_deg <= 80))
     throw std::invalid_argument("Autopilot: max_tilt_deg must be in (0, 80]");
   if (!(params.max_body_rate > 0) || !(params.observer_time_constant_s > 0) ||
-      !(params.observer_limit > 0) || !(params.hold_timeout_s > 0) ||
-      !(params.land_timeout_s > params.hold_timeout_s) || !(params.land_speed_mps > 0))
+      !(params.observer_limit > 0) || !(params.max_extrapolation_s > 0) || !(params.land_speed_mps > 0))
     throw std::invalid_argument(
-        "Autopilot: rate limit, observer time constant/limit, hold timeout and land speed must "
-        "be > 0 and land_timeout_s > hold_timeout_s");
+        "Autopilot: rate limit, observer time constant/limit, max_extrapolation_s and land speed must be > 0");
   allocation_inv_ = allocation_matrix(vehicle).inverse();
   inertia_ = vehicle.inertia_kgm2.asDiagonal();
   start_.position = start_position;
   start_.yaw = start_yaw;
 }
 
-void Autopilot::accept(const Setpoint& sp, TimeNs receive_time) {
-  if (landed_) return;  // a landed vehicle stays down: the flight is over
+void Autopilot::accept(const Setpoint& sp, TimeNs /*receive_time*/) {
+  if (mode_ == AutopilotMode::kLanded) return;  // a landed vehicle stays down: the flight is over
   last_ = sp;
-  last_receive_ = receive_time;
-  has_setpoint_ = true;
+  mode_ = AutopilotMode::kTracking;
 }
 
-void Autopilot::set_landed() { landed_ = true; }
-
-AutopilotMode Autopilot::mode(TimeNs t) const {
-  if (landed_) return AutopilotMode::kLanded;
-  if (!has_setpoint_) return AutopilotMode::kHoldStart;
-  const double age = to_sec(t - last_receive_);
-  if (age <= params_.hold_timeout_s) return AutopilotMode::kTracking;
-  if (age <= params_.land_timeout_s) return AutopilotMode::kHold;
-  return AutopilotMode::kLanding;
+void Autopilot::hold(TimeNs t) {
+  if (mode_ == AutopilotMode::kLanded) return;
+  hold_ = reference(t);
+  hold_.velocity.setZero();
+  hold_.acceleration.setZero();
+  hold_.yaw_rate = 0.0;
+  mode_ = AutopilotMode::kHold;
 }
+
+void Autopilot::land(TimeNs t) {
+  if (mode_ == AutopilotMode::kLanded || mode_ == AutopilotMode::kLanding) return;
+  if (mode_ != AutopilotMode::kHold) hold(t);
+  land_start_ = t;
+  mode_ = AutopilotMode::kLanding;
+}
+
+void Autopilot::set_landed() { mode_ = AutopilotMode::kLanded; }
 
 Reference Autopilot::reference(TimeNs t) const {
-  if (!has_setpoint_) return start_;
-  auto extrapolate = [this](TimeNs at) {
-    const double dt = std::clamp(to_sec(at - last_.stamp), 0.0, params_.hold_timeout_s);
-    Reference r;
-    r.position = last_.position + last_.velocity * dt + 0.5 * last_.acceleration * dt * dt;
-    r.velocity = last_.velocity + last_.acceleration * dt;
-    r.acceleration = last_.acceleration;
-    r.yaw = wrap_angle(last_.yaw + last_.yaw_rate * dt);
-    r.yaw_rate = last_.yaw_rate;
-    return r;
-  };
-  const AutopilotMode m = mode(t);
-  if (m == AutopilotMode::kTracking) return extrapolate(t);
-  Reference hold = extrapolate(last_receive_ + from_sec(params_.hold_timeout_s));
-  hold.velocity.setZero();
-  hold.acceleration.setZero();
-  hold.yaw_rate = 0.0;
-  if (m == AutopilotMode::kLanding) {
-    const double since = to_sec(t - last_receive_) - params_.land_timeout_s;
-    hold.position.z() -= params_.land_speed_mps * since;
-    hold.velocity.z() = -params_.land_speed_mps;
+  switch (mode_) {
+    case AutopilotMode::kHoldStart:
+      return start_;
+    case AutopilotMode::kTracking: {
+      const double dt = std::clamp(to_sec(t - last_.stamp), 0.0, params_.max_extrapolation_s);
+      Reference r;
+      r.position = last_.position + last_.velocity * dt + 0.5 * last_.acceleration * dt * dt;
+      r.velocity = last_.velocity + last_.acceleration * dt;
+      r.acceleration = last_.acceleration;
+      r.yaw = wrap_angle(last_.yaw + last_.yaw_rate * dt);
+      r.yaw_rate = last_.yaw_rate;
+      return r;
+    }
+    case AutopilotMode::kLanding: {
+      Reference r = hold_;
+      r.position.z() -= params_.land_speed_mps * std::max(0.0, to_sec(t - land_start_));
+      r.velocity.z() = -params_.land_speed_mps;
+      return r;
+    }
+    case AutopilotMode::kHold:
+    case AutopilotMode::kLanded:
+      break;
   }
-  return hold;
+  return hold_;
 }
 
 Eigen::Vector3d Autopilot::model_accel(const QuadrotorState& x) const {
@@ -116,7 +121,7 @@ Eigen::Vector4d Autopilot::mix(double thrust, const Eigen::Vector3d& torque) con
 
 AutopilotOutput Autopilot::update(const QuadrotorState& x, TimeNs t, double dt) {
   AutopilotOutput out;
-  out.mode = mode(t);
+  out.mode = mode_;
   out.reference = reference(t);
   const double m = vehicle_.mass_kg;
   const Eigen::Vector3d ez = Eigen::Vector3d::UnitZ();

@@ -177,9 +177,11 @@ void load_autopilot(const ConfigNode& root, Scenario* s) {
   p.observer = a.get<bool>("observer", p.observer);
   p.observer_time_constant_s = a.get<double>("observer_time_constant_s", p.observer_time_constant_s, positive());
   p.observer_limit = a.get<double>("observer_limit", p.observer_limit, positive());
-  p.hold_timeout_s = a.get<double>("hold_timeout_s", p.hold_timeout_s, positive());
-  p.land_timeout_s = a.get<double>("land_timeout_s", p.land_timeout_s, positive());
-  if (!(p.land_timeout_s > p.hold_timeout_s)) a.fail("land_timeout_s", "must be > hold_timeout_s");
+  // Setpoint-loss timeouts are the vehicle's (gust_sim's setpoint_guard section) now.
+  for (const char* moved : {"hold_timeout_s", "land_timeout_s"})
+    if (a.has(moved))
+      a.fail(moved, "moved to gust_sim's config: setpoint_guard.setpoint_timeout_s / setpoint_guard.land_timeout_s");
+  p.max_extrapolation_s = a.get<double>("max_extrapolation_s", p.max_extrapolation_s, positive());
   p.land_speed_mps = a.get<double>("land_speed_mps", p.land_speed_mps, positive());
 }
 

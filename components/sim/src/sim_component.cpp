@@ -6,7 +6,21 @@ namespace gust::sim {
 
 namespace {
 
-bool finite(const msg::Vector3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+SetpointCandidate to_candidate(const msg::TrajectorySetpoint& m) {
+  SetpointCandidate c;
+  c.source_id = m.source_id();
+  c.stamp = m.header().stamp_ns();
+  c.position = msgs::to_eigen(m.position());
+  c.velocity = msgs::to_eigen(m.velocity());
+  c.acceleration = msgs::to_eigen(m.acceleration());
+  c.yaw = m.yaw();
+  c.yaw_rate = m.yaw_rate();
+  c.attitude_valid = m.attitude_valid();
+  c.attitude = msgs::to_eigen(m.attitude());
+  c.body_rates = msgs::to_eigen(m.body_rates());
+  c.thrust = m.thrust();
+  return c;
+}
 
 msg::SimEventKind to_msg_kind(SimEvent::Kind k) {
   switch (k) {
@@ -22,6 +36,12 @@ msg::SimEventKind to_msg_kind(SimEvent::Kind k) {
       return msg::SIM_FINISHED;
     case SimEvent::Kind::kInfo:
       return msg::SIM_INFO;
+    case SimEvent::Kind::kTracking:
+      return msg::SIM_TRACKING;
+    case SimEvent::Kind::kFailsafeHold:
+      return msg::SIM_FAILSAFE_HOLD;
+    case SimEvent::Kind::kFailsafeLand:
+      return msg::SIM_FAILSAFE_LAND;
   }
   return msg::SIM_INFO;
 }
@@ -31,12 +51,18 @@ msg::SimEventKind to_msg_kind(SimEvent::Kind k) {
 SimComponentConfig SimComponentConfig::load(const ConfigNode& root) {
   SimComponentConfig c;
   c.step_rate_hz = root.get<double>("step_rate_hz", c.step_rate_hz, in_range(50.0, 2000.0));
+  c.setpoint_guard = SetpointGuardConfig::load(root.child("setpoint_guard"));
   return c;
 }
 
 SimComponent::SimComponent(Bus& bus, const Scenario& scenario, const SimComponentConfig& config,
                            std::function<void(const Summary&)> on_finished)
-    : bus_(bus), sim_(scenario), epoch_(bus.now()), on_finished_(std::move(on_finished)) {
+    : bus_(bus),
+      sim_(scenario),
+      epoch_(bus.now()),
+      on_finished_(std::move(on_finished)),
+      guard_(config.setpoint_guard, resolve_geofence(config.setpoint_guard, scenario.world.bounds_min,
+                                                     scenario.world.bounds_max, scenario.world.ground)) {
   imu_pub_ = bus_.advertise<msg::Imu>("imu");
   rotor_pub_ = bus_.advertise<msg::RotorSpeeds>("rotor_speeds");
   pose_pub_ = bus_.advertise<msg::PoseMeasurement>("pose_measurement");
@@ -49,11 +75,14 @@ SimComponent::SimComponent(Bus& bus, const Scenario& scenario, const SimComponen
 }
 
 void SimComponent::on_setpoint(const msg::TrajectorySetpoint& m) {
-  if (!finite(m.position()) || !finite(m.velocity()) || !finite(m.acceleration()) || !std::isfinite(m.yaw()) ||
-      !std::isfinite(m.yaw_rate())) {
-    ++rejected_setpoints_;
-    if (warn_limiter_.allow(bus_.now()))
-      spdlog::warn("sim: dropped a trajectory_setpoint with non-finite fields ({} so far)", rejected_setpoints_);
+  const TimeNs now = bus_.now();
+  apply(guard_.update(now));  // a timeout that is due counts before this sample
+  const GroundTruthSample& truth = sim_.truth();
+  const SetpointVerdict v = guard_.check(to_candidate(m), now, VehicleState{truth.position, truth.velocity});
+  if (!v.accepted) {
+    if (warn_limiter_.allow(now))
+      spdlog::warn("sim: dropped a trajectory_setpoint: {} ({}); {} dropped so far", to_string(*v.reason), v.detail,
+                   guard_.rejected_total());
     return;
   }
   Setpoint sp;
@@ -63,12 +92,25 @@ void SimComponent::on_setpoint(const msg::TrajectorySetpoint& m) {
   sp.acceleration = msgs::to_eigen(m.acceleration());
   sp.yaw = m.yaw();
   sp.yaw_rate = m.yaw_rate();
-  sim_.set_setpoint(sp, bus_.now() - epoch_);
+  sim_.set_setpoint(sp, now - epoch_, v.transition ? v.transition->reason : std::string());
+  if (v.transition)
+    spdlog::info("sim: setpoints {} -> {}: {}", to_string(v.transition->from), to_string(v.transition->to),
+                 v.transition->reason);
+}
+
+void SimComponent::apply(const std::vector<FailsafeTransition>& transitions) {
+  for (const auto& t : transitions) {
+    if (t.to == FailsafeState::kHold) sim_.command_hold(t.at - epoch_, t.reason);
+    if (t.to == FailsafeState::kLand) sim_.command_land(t.at - epoch_, t.reason);
+    spdlog::warn("sim: setpoints {} -> {}: {}", to_string(t.from), to_string(t.to), t.reason);
+  }
 }
 
 void SimComponent::on_step() {
   if (finished_reported_) return;
+  apply(guard_.update(bus_.now()));
   sim_.advance_to(bus_.now() - epoch_);
+  if (sim_.landed()) guard_.touched_down(bus_.now());
   publish(sim_.take_outputs());
   if (sim_.finished() && !finished_reported_) {
     finished_reported_ = true;

@@ -57,6 +57,9 @@ const char* to_string(SimEvent::Kind k) {
     case SimEvent::Kind::kTimeout: return "timeout";
     case SimEvent::Kind::kFinished: return "finished";
     case SimEvent::Kind::kInfo: return "info";
+    case SimEvent::Kind::kTracking: return "tracking";
+    case SimEvent::Kind::kFailsafeHold: return "failsafe_hold";
+    case SimEvent::Kind::kFailsafeLand: return "failsafe_land";
   }
   return "unknown";
 }
@@ -107,11 +110,23 @@ Simulator::Simulator(const Scenario& scenario)
   sample_sensors(truth_, truth_);
 }
 
-void Simulator::set_setpoint(const Setpoint& sp, TimeNs receive_time) {
-  // Keep the queue ordered by receive time (stable for equal times).
-  auto it = setpoints_.end();
-  while (it != setpoints_.begin() && std::prev(it)->first > receive_time) --it;
-  setpoints_.insert(it, {receive_time, sp});
+void Simulator::queue(TimeNs at, Command c) {
+  // Keep the queue ordered by time (stable for equal times).
+  auto it = commands_.end();
+  while (it != commands_.begin() && std::prev(it)->first > at) --it;
+  commands_.insert(it, {at, std::move(c)});
+}
+
+void Simulator::set_setpoint(const Setpoint& sp, TimeNs receive_time, const std::string& event) {
+  queue(receive_time, Command{Command::Kind::kTrack, sp, event});
+}
+
+void Simulator::command_hold(TimeNs at, const std::string& why) {
+  queue(at, Command{Command::Kind::kHold, {}, why});
+}
+
+void Simulator::command_land(TimeNs at, const std::string& why) {
+  queue(at, Command{Command::Kind::kLand, {}, why});
 }
 
 GroundTruthSample Simulator::make_truth(Clearance* c) const {
@@ -234,9 +249,24 @@ void Simulator::sample_sensors(const GroundTruthSample& a, const GroundTruthSamp
 }
 
 void Simulator::step() {
-  while (!setpoints_.empty() && setpoints_.front().first <= t_) {
-    autopilot_.accept(setpoints_.front().second, setpoints_.front().first);
-    setpoints_.pop_front();
+  while (!commands_.empty() && commands_.front().first <= t_) {
+    const auto& [at, c] = commands_.front();
+    SimEvent::Kind event = SimEvent::Kind::kTracking;
+    switch (c.kind) {
+      case Command::Kind::kTrack:
+        autopilot_.accept(c.setpoint, at);
+        break;
+      case Command::Kind::kHold:
+        autopilot_.hold(at);
+        event = SimEvent::Kind::kFailsafeHold;
+        break;
+      case Command::Kind::kLand:
+        autopilot_.land(at);
+        event = SimEvent::Kind::kFailsafeLand;
+        break;
+    }
+    if (!c.event.empty()) emit(event, c.event);
+    commands_.pop_front();
   }
   field_.advance(t_);
   const double dt = to_sec(dt_ns_);

@@ -30,6 +30,9 @@ const char* to_string(msg::SimEventKind k) {
     case msg::SIM_TIMEOUT: return "TIMEOUT";
     case msg::SIM_FINISHED: return "FINISHED";
     case msg::SIM_INFO: return "INFO";
+    case msg::SIM_TRACKING: return "TRACKING";
+    case msg::SIM_FAILSAFE_HOLD: return "FAILSAFE_HOLD";
+    case msg::SIM_FAILSAFE_LAND: return "FAILSAFE_LAND";
   }
   return "UNKNOWN";
 }

@@ -11,6 +11,7 @@
 // Publisher built on it.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -33,11 +34,27 @@ enum class QosClass {
 };
 const char* to_string(QosClass q);
 
+// Who may update a topic for its subscribers (DDS OWNERSHIP). It is a property of the
+// message type (MessageType::ownership), so every endpoint of the type agrees: DDS only
+// matches a reader and a writer of the same kind, and generic tools (gust_topic,
+// gust_record, gust_replay) need no option to match.
+enum class Ownership {
+  kShared,     // every writer's samples are delivered
+  kExclusive,  // only the owner's: the strongest writer (TopicSpec::ownership_strength)
+               // that is alive and wrote within the type's ownership_deadline; see
+               // LockstepBus for the rule at equal strengths
+};
+const char* to_string(Ownership o);
+
 // What a bus needs to know of a message type, type-erased. The message library
 // (gust/msgs/messages.hpp) defines one per IDL type; message_type<T>() finds it.
 struct MessageType {
   const char* name;        // DDS type name, e.g. "gust::msg::Imu"
   QosClass default_qos;    // the class of the topics that carry it
+  Ownership ownership;     // of every topic that carries it
+  // kExclusive: a writer that has not written for this long loses ownership to the next
+  // strongest one (DDS DEADLINE on readers and writers); 0 = no deadline.
+  TimeNs ownership_deadline;
   void* (*create)();
   void (*destroy)(void*);
   void (*copy)(const void* from, void* to);
@@ -88,6 +105,14 @@ struct TopicSpec {
   std::string name;  // resolved, with the vehicle namespace
   const MessageType* type = nullptr;
   QosClass qos = QosClass::kSensor;
+  // Writers of an exclusive type: DDS OWNERSHIP_STRENGTH (higher wins); ignored otherwise.
+  int32_t ownership_strength = 0;
+};
+
+// What advertise() may change from the type's defaults.
+struct AdvertiseOptions {
+  std::optional<QosClass> qos;     // default: the type's class
+  int32_t ownership_strength = 0;  // see TopicSpec
 };
 
 class Bus {
@@ -102,6 +127,12 @@ class Bus {
   template <class T>
   Publisher<T> advertise(const std::string& topic, std::optional<QosClass> qos = {}) {
     return Publisher<T>(advertise_untyped(spec<T>(topic, qos)));
+  }
+  template <class T>
+  Publisher<T> advertise(const std::string& topic, const AdvertiseOptions& options) {
+    TopicSpec s = spec<T>(topic, options.qos);
+    s.ownership_strength = options.ownership_strength;
+    return Publisher<T>(advertise_untyped(s));
   }
 
   // The handler runs on the executor thread; the sample is valid only during the call.
@@ -128,7 +159,7 @@ class Bus {
   template <class T>
   TopicSpec spec(const std::string& topic, std::optional<QosClass> qos) const {
     const MessageType& t = message_type<T>();
-    return TopicSpec{resolve(topic), &t, qos.value_or(t.default_qos)};
+    return TopicSpec{resolve(topic), &t, qos.value_or(t.default_qos), 0};
   }
 
   std::string vehicle_;

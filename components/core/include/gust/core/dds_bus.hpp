@@ -5,7 +5,10 @@
 // only reads XML when profiles are loaded explicitly, which this class does). Profile
 // names used when present: participant "gust_participant", writer "gust_writer",
 // reader "gust_reader" (transports, segment sizes, reliability timings); the QoS class
-// of each topic then sets reliability, durability and history on top.
+// of each topic then sets reliability, durability and history on top, and a type with
+// exclusive ownership (Bus: Ownership) sets EXCLUSIVE_OWNERSHIP on its topic, readers
+// and writers, OWNERSHIP_STRENGTH (TopicSpec::ownership_strength) on writers and its
+// ownership_deadline as DEADLINE on readers and writers.
 // Topic names are put under the vehicle namespace ("uav1/imu").
 // Listener threads only move samples into a queue; spin() is the executor: it runs
 // every handler and timer, in order, on the calling thread. now() is the wall clock

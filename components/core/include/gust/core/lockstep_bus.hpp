@@ -7,6 +7,14 @@
 // run, as fast as the CPU allows. Delivery is lossless; a per-topic latency delays delivery (to model
 // transport or sensor latency); kLatched topics replay their last sample to a late
 // subscriber, like DDS transient-local.
+//
+// Exclusive ownership (types with Ownership::kExclusive, e.g. TrajectorySetpoint) is
+// emulated per topic, decided when a writer publishes: its sample is delivered only if
+// it is then the owner, i.e. the strongest writer (TopicSpec::ownership_strength) among
+// those still advertised whose last sample is at most the type's ownership_deadline old
+// (no deadline: for as long as they are advertised). At equal strengths the current owner
+// keeps the topic, so the first writer to publish wins (Fast DDS breaks such ties by
+// GUID instead). Samples of other writers are dropped and counted (ownership_drops()).
 #pragma once
 
 #include <cstdint>
@@ -49,11 +57,19 @@ class LockstepBus final : public Bus {
 
   uint64_t events_processed() const { return events_processed_; }
   uint64_t published(const std::string& topic) const;
+  // Samples of an exclusive topic dropped because their writer was not the owner.
+  uint64_t ownership_drops(const std::string& topic) const;
 
  private:
   struct Subscription {
     const MessageType* type;
     ErasedHandler handler;
+  };
+  struct Writer {
+    int32_t strength = 0;
+    bool advertised = true;  // false once its Publisher is gone
+    bool has_written = false;
+    TimeNs last_write = 0;
   };
   struct Topic {
     const MessageType* type = nullptr;
@@ -62,6 +78,10 @@ class LockstepBus final : public Bus {
     bool latched = false;
     std::shared_ptr<void> last;  // latched sample
     uint64_t published = 0;
+    // Exclusive ownership: every writer ever advertised (index = writer id), the owner.
+    std::vector<Writer> writers;
+    int owner = -1;
+    uint64_t ownership_drops = 0;
   };
   struct Timer {
     TimeNs period;
@@ -92,7 +112,8 @@ class LockstepBus final : public Bus {
   Topic& topic(const std::string& resolved_name);
   Topic& typed_topic(const TopicSpec& spec);
   void push(Event e);
-  void publish(Topic& t, const void* msg);
+  void publish(Topic& t, int writer, const void* msg);
+  bool owns(Topic& t, int writer);  // records the write; true if the writer owns t now
 
   TimeNs now_;
   uint64_t next_seq_ = 0;

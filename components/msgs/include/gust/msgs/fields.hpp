@@ -54,7 +54,7 @@ GUST_REFLECT(msg::PlannerStatus, GUST_FIELD(header), GUST_FIELD(state), GUST_FIE
              GUST_FIELD(search_ms));
 GUST_REFLECT(msg::TrajectorySetpoint, GUST_FIELD(header), GUST_FIELD(position), GUST_FIELD(velocity),
              GUST_FIELD(acceleration), GUST_FIELD(yaw), GUST_FIELD(yaw_rate), GUST_FIELD(attitude),
-             GUST_FIELD(body_rates), GUST_FIELD(thrust), GUST_FIELD(attitude_valid));
+             GUST_FIELD(body_rates), GUST_FIELD(thrust), GUST_FIELD(attitude_valid), GUST_FIELD(source_id));
 GUST_REFLECT(msg::NmpcStage, GUST_FIELD(t_ns), GUST_FIELD(position), GUST_FIELD(velocity), GUST_FIELD(euler),
              GUST_FIELD(euler_rate_cmd), GUST_FIELD(thrust_cmd), GUST_FIELD(safe_ellipsoid),
              GUST_FIELD(polytope));
@@ -86,8 +86,9 @@ struct EnumNames<msg::NmpcHealth> {
 };
 template <>
 struct EnumNames<msg::SimEventKind> {
-  static constexpr std::array<const char*, 6> names{"SIM_STARTED",  "SIM_COLLISION", "SIM_GOAL_REACHED",
-                                                    "SIM_TIMEOUT", "SIM_FINISHED",  "SIM_INFO"};
+  static constexpr std::array<const char*, 9> names{"SIM_STARTED",      "SIM_COLLISION",     "SIM_GOAL_REACHED",
+                                                    "SIM_TIMEOUT",      "SIM_FINISHED",      "SIM_INFO",
+                                                    "SIM_TRACKING",     "SIM_FAILSAFE_HOLD", "SIM_FAILSAFE_LAND"};
 };
 
 }  // namespace gust::msgs

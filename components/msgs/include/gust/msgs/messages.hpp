@@ -28,6 +28,12 @@ struct TopicInfo {
   const char* description;
 };
 const std::vector<TopicInfo>& topic_catalog();
+// The NMPC's trajectory_setpoint writer: its source_id (the vehicle's default
+// `accepted_source`) and its DDS ownership strength. Other writers (gust_topic pub,
+// gust_replay) default to strength 0, so while the NMPC writes they cannot command.
+inline constexpr const char* kNmpcSetpointSource = "nmpc";
+inline constexpr int32_t kNmpcSetpointStrength = 100;
+
 // nullptr when the name is not a Gust type.
 const MessageType* find_message_type(const std::string& dds_type_name);
 // The catalog entry of a relative topic name (as in "imu"), nullptr when unknown.

@@ -12,11 +12,13 @@
 // The setpoint's attitude / body-rate / thrust fields of the bus message are not used:
 // the NMPC's acceleration feedforward carries the same information.
 //
-// Setpoint life: tracked while the last setpoint was received <= hold_timeout_s ago (the
-// reference is extrapolated from its stamp with v and a, by at most hold_timeout_s);
-// then position hold where the reference was at expiry; after land_timeout_s without a
-// setpoint it descends at land_speed_mps until the simulator reports touchdown, then
-// idles the motors. Before the first setpoint it holds the start pose.
+// Modes are commanded, never timed out here (setpoint loss is the vehicle's SetpointGuard
+// business, gust/sim/setpoint_guard.hpp): before the first setpoint it holds the start
+// pose; accept() tracks the setpoint (the reference is extrapolated from its stamp with
+// v and a, by at most max_extrapolation_s, then stays there); hold(t) brakes to a stop at
+// the reference of time t and holds it; land(t) descends from there at land_speed_mps
+// until the simulator reports touchdown (set_landed()), then idles the motors. A setpoint
+// accepted while holding or landing resumes tracking; a landed vehicle stays down.
 #pragma once
 
 #include <Eigen/Core>
@@ -51,8 +53,7 @@ struct AutopilotParams {
   bool observer = false;
   double observer_time_constant_s = 0.15;      // s, first-order low-pass
   double observer_limit = 10.0;                // m/s^2, per-axis clamp on the estimate
-  double hold_timeout_s = 0.2;                 // s, setpoint loss -> position hold
-  double land_timeout_s = 3.0;                 // s, setpoint loss -> landing
+  double max_extrapolation_s = 0.2;            // s, a setpoint's reference runs on this long at most
   double land_speed_mps = 0.5;                 // m/s, descent rate when landing
 };
 
@@ -86,16 +87,21 @@ class Autopilot {
   Autopilot(const AutopilotParams& params, const VehicleParams& vehicle,
             const Eigen::Vector3d& start_position, double start_yaw);
 
-  // A setpoint that has been received at receive_time (<= the next update's t).
+  // A setpoint that has been received at receive_time (<= the next update's t): track it.
   void accept(const Setpoint& sp, TimeNs receive_time);
+  // Failsafe commands at time t (<= the next update's t): hold the reference of time t
+  // (zero velocity), or descend from the held position (from the reference of t when not
+  // holding). Ignored once landed.
+  void hold(TimeNs t);
+  void land(TimeNs t);
   // Touchdown reported by the simulator while landing: motors idle from then on.
   void set_landed();
 
   // One control update at time t for state x (dt: time since the previous update, s).
   AutopilotOutput update(const QuadrotorState& x, TimeNs t, double dt);
 
-  // Reference and mode at time t (no side effects).
-  AutopilotMode mode(TimeNs t) const;
+  AutopilotMode mode() const { return mode_; }
+  // Reference at time t in the current mode (no side effects).
   Reference reference(TimeNs t) const;
 
  private:
@@ -107,10 +113,10 @@ class Autopilot {
   Eigen::Matrix4d allocation_inv_;
   Eigen::Matrix3d inertia_;
   Reference start_;
-  bool has_setpoint_ = false;
-  bool landed_ = false;
+  AutopilotMode mode_ = AutopilotMode::kHoldStart;
   Setpoint last_;
-  TimeNs last_receive_ = 0;
+  Reference hold_;        // kHold / kLanding: the held reference
+  TimeNs land_start_ = 0; // kLanding: when the descent began
   // Observer memory.
   bool obs_init_ = false;
   Eigen::Vector3d prev_v_ = Eigen::Vector3d::Zero();

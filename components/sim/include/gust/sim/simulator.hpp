@@ -5,7 +5,10 @@
 //
 // Use from a component (lockstep or real time alike):
 //   Simulator sim(load_scenario_file(path));
-//   on trajectory_setpoint:  sim.set_setpoint(sp, bus.now());
+//   on trajectory_setpoint:  sim.set_setpoint(sp, bus.now());   (after the SetpointGuard)
+//   on setpoint loss:        sim.command_hold(t, why); later sim.command_land(t, why)
+//   (the Simulator itself never times setpoints out: without commands it tracks the
+//    last setpoint, i.e. holds where its extrapolation ends)
 //   on a timer (e.g. 400 Hz): sim.advance_to(bus.now());
 //                            SimOutputs out = sim.take_outputs();  publish each vector
 //   (publish poses when their `available` time has come: take_outputs() only returns
@@ -29,7 +32,12 @@
 namespace gust::sim {
 
 struct SimEvent {
-  enum class Kind { kStarted, kCollision, kGoalReached, kTimeout, kFinished, kInfo };
+  enum class Kind {
+    kStarted, kCollision, kGoalReached, kTimeout, kFinished, kInfo,
+    kTracking,      // the vehicle follows setpoints (first accepted, or accepted again)
+    kFailsafeHold,  // setpoint loss: braking to a stop and holding
+    kFailsafeLand,  // setpoint loss went on: landing
+  };
   Kind kind = Kind::kInfo;
   TimeNs stamp = 0;
   std::string description;
@@ -76,8 +84,14 @@ class Simulator {
   explicit Simulator(const Scenario& scenario);
 
   // A setpoint received at receive_time; it takes effect at the first physics step that
-  // starts at or after receive_time.
-  void set_setpoint(const Setpoint& sp, TimeNs receive_time);
+  // starts at or after receive_time. A non-empty `event` is emitted (kTracking) then.
+  void set_setpoint(const Setpoint& sp, TimeNs receive_time, const std::string& event = {});
+  // Failsafe commands (Autopilot::hold / land) taking effect like a setpoint received at
+  // `at`; each emits its event (kFailsafeHold / kFailsafeLand) with `why`.
+  void command_hold(TimeNs at, const std::string& why);
+  void command_land(TimeNs at, const std::string& why);
+  // Touched down after a landing: the vehicle rests on the ground.
+  bool landed() const { return cmd_.mode == AutopilotMode::kLanded; }
 
   // Integrates whole physics steps until time() >= t (so up to one step past t) and
   // buffers every sample with stamp in the stepped interval; samples with stamp (poses:
@@ -121,7 +135,13 @@ class Simulator {
   QuadrotorState state_;
   AutopilotOutput cmd_;
   GroundTruthSample truth_;
-  std::deque<std::pair<TimeNs, Setpoint>> setpoints_;
+  struct Command {
+    enum class Kind { kTrack, kHold, kLand } kind = Kind::kTrack;
+    Setpoint setpoint;  // kTrack
+    std::string event;  // emitted when it takes effect ("" for none)
+  };
+  void queue(TimeNs at, Command c);
+  std::deque<std::pair<TimeNs, Command>> commands_;  // ordered by time
 
   // Next sample index per stream; stamp_k = round(k * 1e9 / rate).
   int64_t k_imu_ = 0, k_rotor_ = 0, k_pose_ = 0, k_depth_ = 0, k_truth_ = 0;
