@@ -2,7 +2,7 @@
 //   gust_topic list                       topics and types seen on the domain
 //   gust_topic echo imu [--count N]       samples as YAML documents
 //   gust_topic hz imu                     receive rate
-//   gust_topic pub goal '{x: 10, y: 0, z: 1.2}' [--rate HZ --count N] [--keep]
+//   gust_topic pub goal '{x: 10, y: 0, z: 1.2}' [--rate HZ --count N] [--keep] [--strength S]
 // Relative topic names take the vehicle namespace (--vehicle, default uav1).
 #include <yaml-cpp/yaml.h>
 
@@ -34,6 +34,7 @@ struct Args {
   int max_items = 16;
   double wait_s = 3.0;
   bool keep = false;     // pub: stay up after publishing (latched samples reach late joiners)
+  int strength = 0;      // pub: ownership strength on an exclusive topic (trajectory_setpoint)
 };
 
 // The type of a topic: the catalog for the system's own topics, else discovery.
@@ -131,7 +132,7 @@ int cmd_pub(DdsBus& bus, const Args& a, const std::atomic<bool>& stop) {
     if (has_header && !(user.IsMap() && user["header"]))
       type->from_yaml("{header: {stamp_ns: " + std::to_string(bus.now()) + "}}", msg.get(), &error);
   };
-  auto pub = bus.advertise_untyped(gust::TopicSpec{bus.resolve(a.topic), type, type->default_qos});
+  auto pub = bus.advertise_untyped(gust::TopicSpec{bus.resolve(a.topic), type, type->default_qos, a.strength});
   // Give discovery a chance so a one-shot sample reaches the subscribers already up.
   const auto wait_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(a.wait_s);
   while (!stop && pub->matched() == 0 && std::chrono::steady_clock::now() < wait_end)
@@ -192,6 +193,10 @@ int main(int argc, char** argv) {
   pub->add_option("--rate", a.rate_hz, "repeat at this rate in Hz (0 = once)");
   pub->add_option("--count", a.count, "with --rate: stop after N samples (0 = until Ctrl-C)");
   pub->add_option("--timeout", a.timeout_s, "fail after S seconds (0 = none)");
+  pub->add_option("--strength", a.strength,
+                  "ownership strength on an exclusive topic (trajectory_setpoint; the NMPC writes at 100)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   pub->add_flag("--keep", a.keep,
                 "stay up after publishing until Ctrl-C, so a latched sample (goal) also reaches subscribers that "
                 "join later, e.g. a restarted process");

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "../common/child_process.hpp"
+#include "../common/dds_spin.hpp"
 #include "gust/core/dds_bus.hpp"
 #include "gust/msgs/messages.hpp"
 
@@ -13,22 +14,13 @@ namespace gust {
 namespace {
 
 using testing::ChildProcess;
+using testing::spin_for;
 
 DdsBusOptions options(int domain) {
   DdsBusOptions o;
   o.domain_id = domain;
   o.profile_file = GUST_SOURCE_DIR "/config/dds/local.xml";
   return o;
-}
-
-// Spin until pred() or timeout; true if pred() held.
-bool spin_for(DdsBus& bus, double seconds, const std::function<bool()>& pred) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    bus.spin_once(20 * kNsPerMs);
-  }
-  return pred();
 }
 
 TEST(DdsBus, TwoProcessesExchangeSamplesOnTheExecutorThread) {

@@ -19,3 +19,13 @@ if(TARGET gust_sim_component)
   target_compile_definitions(gust_sim_component_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(gust_sim_component_tests)
 endif()
+
+# gust_sim against rogue setpoint writers over DDS (domain 31, tests/README.md).
+if(TARGET gust_sim AND TARGET gust_topic)
+  add_executable(gust_sim_dds_tests sim_dds_test.cpp)
+  target_link_libraries(gust_sim_dds_tests PRIVATE gust_dds gust_msgs GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_sim_dds_tests PRIVATE GUST_SIM="$<TARGET_FILE:gust_sim>"
+    GUST_TOPIC="$<TARGET_FILE:gust_topic>" GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(gust_sim_dds_tests gust_sim gust_topic)
+  gtest_discover_tests(gust_sim_dds_tests PROPERTIES TIMEOUT 120)
+endif()
