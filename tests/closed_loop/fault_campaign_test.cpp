@@ -33,7 +33,8 @@ FaultSpec fault(FaultKind kind, double start_s, double duration_s = 1e9) {
 
 class TransientFault : public ::testing::TestWithParam<FaultKind> {};
 
-// Every one of these was flown as "valid" before: a stray corridor replaced the real one
+// Every one of these was flown as "valid" before: a second setpoint writer of zeros was
+// obeyed (ground collision), a stray corridor replaced the real one
 // (the NMPC then ran without constraints), 0-halfspace / 1e6-normal corridors were
 // accepted, a stale pose became stage 0.
 TEST_P(TransientFault, IsSurvivedAndTheGoalReached) {
@@ -45,7 +46,8 @@ TEST_P(TransientFault, IsSurvivedAndTheGoalReached) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Campaign, TransientFault,
-                         ::testing::Values(FaultKind::kStrayCorridor, FaultKind::kBadCorridor, FaultKind::kBadOdometry,
+                         ::testing::Values(FaultKind::kRogueSetpoint, FaultKind::kStrayCorridor,
+                                           FaultKind::kBadCorridor, FaultKind::kBadOdometry,
                                            FaultKind::kStaleOdometry, FaultKind::kForceOutlier),
                          [](const auto& info) { return std::string(to_string(info.param)); });
 

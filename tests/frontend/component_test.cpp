@@ -557,6 +557,7 @@ class CoarseFrontendOnBus : public FrontendOnBus {
   void SetUp() override {
     FrontendComponentConfig c;
     c.frontend.search.collision_substeps = 4;  // 0.43 m between checks at 2 m/s per axis
+    c.corridor_inflation_radius = 0.3;          // a corridor as strict as the search's own radius
     start(c);
   }
 };
