@@ -60,7 +60,9 @@ TEST(GustSimProcess, SimFinishedReachesAMatchedReaderInEveryRun) {
   for (int run = 0; run < kRuns; ++run) {
     SCOPED_TRACE("run " + std::to_string(run));
     listener.events.clear();
-    ChildProcess sim({GUST_SIM, "--scenario", kHover, "--domain", "30", "--duration", "1.5"},
+    // 4 s of flight: time for discovery to match the listener on a loaded machine (a run
+    // that ends before the reader is matched has no one to deliver to).
+    ChildProcess sim({GUST_SIM, "--scenario", kHover, "--domain", "30", "--duration", "4"},
                      log_path("run" + std::to_string(run) + ".log"));
     ASSERT_EQ(listener.spin_until_exit(sim, 60.0), 0) << sim.output();
     const msg::SimEvent* done = listener.finished();
