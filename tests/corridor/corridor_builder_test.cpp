@@ -10,16 +10,7 @@
 namespace gust::corridor {
 namespace {
 
-// The geometry of these tests was laid out for an inflation radius of 0.3 m (the default
-// before the body stopped being counted in the corridor as well as in the NMPC).
-inline PolytopeOptions at_r03(PolytopeOptions o) {
-  o.inflation_radius = 0.3;
-  return o;
-}
-inline CorridorOptions at_r03(CorridorOptions o) {
-  o.polytope.inflation_radius = 0.3;
-  return o;
-}
+using test::at_r03;
 
 
 std::vector<Eigen::Vector3d> wavy_path(double step) {

@@ -5,9 +5,22 @@
 #include <vector>
 
 #include "gust/corridor/convex_polyhedron.hpp"
+#include "gust/corridor/corridor_builder.hpp"
 #include "gust/corridor/polytope.hpp"
 
 namespace gust::corridor::test {
+
+// The geometry of these tests was laid out for an inflation radius of 0.3 m (the default
+// before the body stopped being counted in the corridor as well as in the NMPC).
+inline PolytopeOptions at_r03(PolytopeOptions o) {
+  o.inflation_radius = 0.3;
+  return o;
+}
+inline CorridorOptions at_r03(CorridorOptions o) {
+  o.polytope.inflation_radius = 0.3;
+  return o;
+}
+
 
 // Number of points closer than r (Euclidean) to the polytope, over the whole cloud. A
 // single halfspace with a . p - b >= r proves a point safe; otherwise the exact distance
