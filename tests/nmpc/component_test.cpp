@@ -492,9 +492,13 @@ TEST(NmpcComponent, StrayAndInvalidCorridorsAreNotAdopted) {
   EXPECT_GE(worst_box_margin(loop.truth.samples, lo, hi, kNsPerSec, 0.22), 0.0);
   EXPECT_LT(vec(loop.truth.samples.back().velocity()).norm(), 0.1) << "braked to a hold";
   EXPECT_EQ(c.brake_events, 1u);
-  // A valid corridor for the path again: tracking resumes to the end.
+  // A valid corridor for the path again: tracking resumes to the end; the same path
+  // delivered again keeps it.
   loop.corridor_pub.publish(one_box_corridor(path, box(lo, hi)));
+  loop.bus.run_for(100 * kNsPerMs);
+  loop.path_pub.publish(path);
   loop.bus.run_until(path.samples().back().t_ns() + 4 * kNsPerSec);
+  EXPECT_EQ(c.brake_events, 1u) << "a re-delivered path keeps its corridor";
   EXPECT_EQ(loop.statuses.samples.back().health(), msg::NMPC_OK) << loop.statuses.samples.back().reason();
   EXPECT_LT((vec(loop.truth.samples.back().position()) - b).norm(), 0.1);
   EXPECT_GE(worst_box_margin(loop.truth.samples, lo, hi, kNsPerSec, 0.22), 0.0);

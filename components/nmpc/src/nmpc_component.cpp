@@ -206,10 +206,18 @@ void NmpcComponent::on_path(const msg::ReferencePath& m) {
   path_ = std::move(path);
   path_received_ = bus_.now();
   holding_ = false;
-  // The previous path's corridor stays as the fallback until this path has its own.
-  if (corridor_) fallback_ = std::move(corridor_);
+  // The previous path's corridor stays as the fallback until this path has its own; the
+  // same path received again (a re-delivery) keeps its corridor if it still holds it.
+  std::unique_ptr<CorridorData> same;
+  if (corridor_ && corridor_->path_id == path_->id)
+    same = std::move(corridor_);
+  else if (corridor_)
+    fallback_ = std::move(corridor_);
   corridor_failed_.clear();
-  if (pending_corridor_ && pending_corridor_->path_id == path_->id) adopt(std::move(pending_corridor_));
+  if (same)
+    adopt(std::move(same));
+  else if (pending_corridor_ && pending_corridor_->path_id == path_->id)
+    adopt(std::move(pending_corridor_));
   pending_corridor_.reset();
 }
 
