@@ -298,7 +298,10 @@ TrialResult run_trial_here(const TrialSpec& spec) {
     r.rejected_corridors = static_cast<int>(s.rejected_corridors());
     r.refused_forces = static_cast<int>(s.refused_forces());
     if (s.health() == msg::NMPC_FAILED && s.path_id() != 0) ++r.nmpc_failures;
-    if (s.path_id() != 0 && s.constraint_source() == msg::CONSTRAINT_NONE && !s.braking()) ++r.unconstrained_cycles;
+    // A FAILED cycle did not solve (no odometry yet, e.g. before the estimator settles).
+    if (s.path_id() != 0 && s.constraint_source() == msg::CONSTRAINT_NONE && !s.braking() &&
+        s.health() != msg::NMPC_FAILED)
+      ++r.unconstrained_cycles;
   });
   Eigen::Vector3d force_est = Eigen::Vector3d::Zero();
   bus.subscribe<msg::ExternalForce>("external_force", [&](const msg::ExternalForce& f) {
