@@ -131,7 +131,10 @@ TEST(LaunchFlight, KillingTheFrontendMidFlightIsSurvivedAndTheFlightCompletes) {
   const size_t restart = out.find("[launch] started frontend (pid " + std::to_string(pids[1]));
   EXPECT_NE(out.find("] frontend: WAIT_GOAL -> PLAN (new_goal: goal 1 at (18, 0, 1.2))", restart), std::string::npos)
       << tail(out);
-  EXPECT_NE(out.find("] frontend: EXECUTE -> DONE (goal_reached", restart), std::string::npos) << tail(out);
+  // Its last path reaches the goal. (Whether it also logs DONE before the launch ends is a
+  // race: the sim ends the run as soon as the true position is within 0.3 m, the planner
+  // declares DONE when its predicted end is within 0.15 m.)
+  EXPECT_NE(out.find("(reached the goal))", restart), std::string::npos) << tail(out);
   // The rest of the stack never went down, and the vehicle stayed clear of everything.
   for (const char* name : {"mapping", "force_estimator", "corridor", "nmpc", "sim", "goal"})
     EXPECT_EQ(started_pids(out, name).size(), 1u) << name << "\n" << tail(out);
