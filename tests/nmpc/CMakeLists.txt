@@ -40,3 +40,8 @@ if(TARGET gust_nmpc AND TARGET gust_topic)
   add_dependencies(gust_nmpc_app_tests gust_nmpc gust_topic)
   gtest_discover_tests(gust_nmpc_app_tests PROPERTIES TIMEOUT 90)
 endif()
+
+# Its own executable: it replaces the global operator new (heap filled with NaN bytes).
+add_executable(gust_nmpc_qp_heap_tests qp_heap_test.cpp)
+target_link_libraries(gust_nmpc_qp_heap_tests PRIVATE gust_nmpc_lib GTest::gtest_main gust_warnings)
+gtest_discover_tests(gust_nmpc_qp_heap_tests)

@@ -374,9 +374,9 @@ TrialResult run_trial_here(const TrialSpec& spec) {
 }  // namespace
 
 TrialResult run_trial(const TrialSpec& spec) {
-  // Each trial on a thread of its own: trials run one after another on one thread were
-  // seen to diverge from the same trial run first (per-thread state in a dependency, not
-  // yet pinned down); a fresh thread makes a trial's result independent of what ran before.
+  // Each trial on a thread of its own, so nothing thread-local survives from an earlier
+  // trial. (The divergence once blamed on such state was the QP workspace read before it
+  // was written: tests/nmpc/qp_heap_test.cpp.)
   std::optional<TrialResult> result;
   std::exception_ptr error;
   std::thread t([&] {

@@ -189,6 +189,23 @@ class OcpQpSolver {
     // A = [Ad 0; 0 0], B = [Bd; I] with the last NU states a copy of the previous input
     // (input-rate costs): the Riccati step then works on the NX - NU dynamic states.
     bool lifted = false;
+    // Every vector starts at zero: a value that no pass writes (pi_new of stage 0, rows
+    // past nrow) must not be heap garbage, or solves depend on what ran before.
+    StageWork() {
+      for (VecR* v : {&h, &rho, &t, &lam, &s, &lam2, &g, &r_g, &r_s, &w1, &w2, &weff, &reff, &rho1,
+                      &rho2, &dt, &dlam, &ds, &dlam2, &dt_aff, &dlam_aff, &ds_aff, &dlam2_aff})
+        v->setZero();
+      for (VecX* v : {&dx, &grad_x, &rx, &pi_new, &p, &defect}) v->setZero();
+      for (VecU* v : {&du, &grad_u, &ru, &kff}) v->setZero();
+      gc.setZero();
+      Qt.setZero();
+      P.setZero();
+      St.setZero();
+      Se.setZero();
+      K.setZero();
+      Rt.setZero();
+      re_chol.setZero();
+    }
     int nc() const { return nrow - nb; }
     int ns() const { return nrow - nh; }
   };
@@ -709,7 +726,8 @@ QpSummary OcpQpSolver<NX, NU, NC, N>::solve(const Qp& qp, Solution* sol) {
     for (int k = 0; k <= N && finite; ++k) {
       const StageWork& w = ws_->st[k];
       const int n = w.nrow;
-      finite = w.dx.allFinite() && w.du.allFinite() && w.pi_new.allFinite() &&
+      // pi_new is the step's multiplier of x_k: stage 0 has none (x_0 is fixed).
+      finite = w.dx.allFinite() && w.du.allFinite() && (k == 0 || w.pi_new.allFinite()) &&
                (w.dt.head(n) + w.dlam.head(n) + w.ds.head(n) + w.dlam2.head(n)).allFinite();
     }
     if (!finite) {
