@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "gust/closed_loop/trial.hpp"
 #include "gust/core/config.hpp"
@@ -51,6 +52,59 @@ INSTANTIATE_TEST_SUITE_P(Campaign, TransientFault,
                                            FaultKind::kStaleOdometry, FaultKind::kForceOutlier),
                          [](const auto& info) { return std::string(to_string(info.param)); });
 
+// Network and process faults, through each component's ComponentBus: 10 % of every sensor
+// topic lost for the whole flight, odometry 0.1 s late, each component frozen (as by
+// SIGSTOP) or killed and started anew with its state lost. The rest of the stack holds
+// or brakes inside the last valid corridor, and the flight finishes.
+FaultSpec network_or_process(const std::string& yaml) {
+  const auto plan = load_fault_plan_string("faults:\n  - " + yaml + "\n", "test");
+  return plan.at(0);
+}
+
+class NetworkOrProcessFault : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(NetworkOrProcessFault, IsSurvivedAndTheGoalReached) {
+  const FaultSpec f = network_or_process(GetParam());
+  const TrialResult r = fly_with(f);
+  EXPECT_TRUE(r.success) << f.name << ": " << r.summary_json;
+  EXPECT_FALSE(r.collision);
+  EXPECT_GT(r.min_clearance_m, 0.1) << r.summary_json;
+  EXPECT_EQ(r.unconstrained_cycles, 0);
+  if (f.kind == FaultKind::kLoss) {
+    EXPECT_GT(r.lost_deliveries, 500) << "the loss never happened";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Campaign, NetworkOrProcessFault,
+    ::testing::Values("{name: sensor_loss_10, kind: loss, topic: '*', probability: 0.1, start_s: 0}",
+                      "{name: odometry_delay, kind: delay, topic: odometry, delay_s: 0.1, start_s: 2}",
+                      "{name: freeze_force_estimator, kind: freeze, component: force_estimator, start_s: 4}",
+                      "{name: freeze_mapping, kind: freeze, component: mapping, start_s: 4}",
+                      "{name: freeze_frontend, kind: freeze, component: frontend, start_s: 4}",
+                      "{name: freeze_corridor, kind: freeze, component: corridor, start_s: 4}",
+                      "{name: freeze_nmpc, kind: freeze, component: nmpc, start_s: 4, duration_s: 1}",
+                      "{name: restart_force_estimator, kind: restart, component: force_estimator, start_s: 4}",
+                      "{name: restart_mapping, kind: restart, component: mapping, start_s: 4}",
+                      "{name: restart_frontend, kind: restart, component: frontend, start_s: 4}",
+                      "{name: restart_corridor, kind: restart, component: corridor, start_s: 4}",
+                      "{name: restart_nmpc, kind: restart, component: nmpc, start_s: 4}"),
+    [](const auto& info) {
+      const std::string yaml = info.param;
+      const size_t a = yaml.find("name: ") + 6;
+      return yaml.substr(a, yaml.find(',', a) - a);
+    });
+
+// A frozen NMPC sends no setpoints: the vehicle side holds (SetpointGuard) and the flight
+// resumes when it thaws; frozen long enough, the vehicle lands rather than drift.
+TEST(FaultCampaign, ANmpcFrozenForLongLandsTheVehicleWithoutACollision) {
+  const TrialResult r =
+      fly_with(network_or_process("{name: f, kind: freeze, component: nmpc, start_s: 4, duration_s: 20}"));
+  EXPECT_FALSE(r.collision) << r.summary_json;
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.summary_json.find("land"), std::string::npos) << r.summary_json;
+}
+
 // A force of 1e6 m/s^2 marked valid for the rest of the flight: refused by the NMPC and the
 // front-end (which holds); the vehicle never flies against it.
 TEST(FaultCampaign, APersistentImplausibleForceHoldsWithoutACollision) {
@@ -83,6 +137,26 @@ TEST(FaultPlan, LoadsStrictlyAndNamesTheProblem) {
                 .find("used twice"),
             std::string::npos);
   EXPECT_NE(error("faults: []\n").find("at least one fault"), std::string::npos);
+  // Network and process faults: their own keys, and only theirs.
+  const auto more = load_fault_plan_string(
+      "faults:\n  - {name: l, kind: loss, probability: 0.2}\n  - {name: f, kind: freeze, component: nmpc}\n"
+      "  - {name: r, kind: restart, component: corridor, start_s: 5}\n  - {name: d, kind: delay, topic: imu}\n",
+      "plan.yaml");
+  ASSERT_EQ(more.size(), 4u);
+  EXPECT_EQ(more[0].topic, "*");
+  EXPECT_DOUBLE_EQ(more[0].probability, 0.2);
+  EXPECT_DOUBLE_EQ(more[1].duration_s, 2.0);
+  EXPECT_EQ(more[2].component, "corridor");
+  EXPECT_DOUBLE_EQ(more[2].duration_s, 0.5);
+  EXPECT_DOUBLE_EQ(more[3].delay_s, 0.1);
+  EXPECT_NE(error("faults:\n  - {name: a, kind: freeze, component: sim}\n").find("component"), std::string::npos);
+  EXPECT_NE(error("faults:\n  - {name: a, kind: restart}\n").find("component"), std::string::npos);
+  EXPECT_NE(error("faults:\n  - {name: a, kind: loss, probability: 1.5}\n").find("probability"), std::string::npos);
+  EXPECT_NE(error("faults:\n  - {name: a, kind: delay, topic: '*'}\n").find("one topic"), std::string::npos);
+  EXPECT_NE(error("faults:\n  - {name: a, kind: rogue_setpoint, component: nmpc}\n").find("freeze and restart"),
+            std::string::npos);
+  EXPECT_NE(error("faults:\n  - {name: a, kind: freeze, component: nmpc, topic: imu}\n").find("loss and delay"),
+            std::string::npos);
   EXPECT_NO_THROW(load_fault_plan(GUST_SOURCE_DIR "/config/faults/campaign.yaml"));
 }
 

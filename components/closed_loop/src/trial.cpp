@@ -8,6 +8,7 @@
 #include <limits>
 #include <thread>
 
+#include "gust/closed_loop/component_bus.hpp"
 #include "gust/core/config.hpp"
 #include "gust/core/lockstep_bus.hpp"
 #include "gust/corridor/corridor_component.hpp"
@@ -47,13 +48,39 @@ Config load_component_config(const std::string& dir, const std::string& name) {
   return c;
 }
 
+// One component of the trial, on its own ComponentBus; `build` constructs it on that bus,
+// `destroy` destroys it (a restart fault: destroy, then build on a fresh ComponentBus).
+struct ComponentSlot {
+  std::string name;
+  std::unique_ptr<ComponentBus> bus;
+  std::function<void(Bus&)> build;
+  std::function<void()> destroy;
+  int generation = 0;
+
+  void start(LockstepBus& lockstep, uint64_t seed) {
+    // Each generation's loss RNG has a seed of its own, fixed by trial seed and name.
+    uint64_t h = 1469598103934665603ull;  // FNV-1a of the name: the same on every platform
+    for (char c : name) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+    bus = std::make_unique<ComponentBus>(lockstep, name, seed * 1000003u + h + static_cast<uint64_t>(generation++));
+    build(*bus);
+  }
+  void stop() {
+    bus->kill();
+    destroy();
+    bus.reset();
+  }
+};
+
 // The fault of a trial as a peer on the bus: its own publishers and one timer, registered
 // after every component (deterministic). Tracks the current path to aim at it.
 class FaultInjector {
  public:
-  FaultInjector(LockstepBus& bus, const std::optional<FaultSpec>& fault) : bus_(bus) {
+  FaultInjector(LockstepBus& bus, const std::optional<FaultSpec>& fault, std::vector<ComponentSlot>* slots,
+                uint64_t seed)
+      : bus_(bus) {
     if (!fault) return;
     f_ = *fault;
+    if (schedule_network_or_process_fault(slots, seed)) return;
     bus_.subscribe<msg::ReferencePath>("reference_path", [this](const msg::ReferencePath& p) {
       path_id_ = p.path_id();
       path_samples_ = p.samples().size();
@@ -73,6 +100,11 @@ class FaultInjector {
         corridor_ = bus_.advertise<msg::Corridor>("corridor");
         rate = rate > 0 ? rate : 2.0;
         break;
+      case FaultKind::kLoss:
+      case FaultKind::kDelay:
+      case FaultKind::kFreeze:
+      case FaultKind::kRestart:
+        return;  // scheduled above
       case FaultKind::kBadOdometry:
       case FaultKind::kStaleOdometry:
         odometry_ = bus_.advertise<msg::Odometry>("odometry");
@@ -102,6 +134,44 @@ class FaultInjector {
       }
     return p;
   }
+  // Loss, delay, freeze and restart: one-shots at start_s and start_s + duration_s.
+  bool schedule_network_or_process_fault(std::vector<ComponentSlot>* slots, uint64_t seed) {
+    const TimeNs start = from_sec(f_.start_s);
+    const TimeNs end = from_sec(std::min(f_.start_s + f_.duration_s, 1e6));
+    ComponentSlot* slot = nullptr;
+    if (f_.kind == FaultKind::kFreeze || f_.kind == FaultKind::kRestart) {
+      for (ComponentSlot& s : *slots)
+        if (s.name == f_.component) slot = &s;
+      if (!slot)
+        throw ConfigError("fault '" + f_.name + "': component '" + f_.component +
+                          "' is not in this trial (a tracking mission has no frontend)");
+    }
+    switch (f_.kind) {
+      case FaultKind::kLoss: {
+        auto set = [slots, topic = f_.topic](double p) {
+          for (ComponentSlot& s : *slots)
+            if (s.bus) s.bus->set_loss(topic, p);
+        };
+        bus_.schedule_at(start, [set, p = f_.probability] { set(p); });
+        bus_.schedule_at(end, [set] { set(0.0); });
+        return true;
+      }
+      case FaultKind::kDelay:
+        bus_.schedule_at(start, [this] { bus_.set_latency(f_.topic, from_sec(f_.delay_s)); });
+        bus_.schedule_at(end, [this] { bus_.set_latency(f_.topic, 0); });
+        return true;
+      case FaultKind::kFreeze:
+        bus_.schedule_at(start, [slot] { slot->bus->freeze(); });
+        bus_.schedule_at(end, [slot] { slot->bus->thaw(); });
+        return true;
+      case FaultKind::kRestart:
+        bus_.schedule_at(start, [slot] { slot->stop(); });
+        bus_.schedule_at(end, [this, slot, seed] { slot->start(bus_, seed); });
+        return true;
+      default: return false;
+    }
+  }
+
   void tick() {
     const double t = to_sec(bus_.now());
     if (t < f_.start_s || t > f_.start_s + f_.duration_s) return;
@@ -149,6 +219,11 @@ class FaultInjector {
         corridor_.publish(c);
         break;
       }
+      case FaultKind::kLoss:
+      case FaultKind::kDelay:
+      case FaultKind::kFreeze:
+      case FaultKind::kRestart:
+        break;  // no timer
       case FaultKind::kBadOdometry:
       case FaultKind::kStaleOdometry: {
         if (history_.empty()) return;
@@ -229,13 +304,26 @@ TrialResult run_trial_here(const TrialSpec& spec) {
   }
 
   LockstepBus bus;
-  sim::SimComponent sim(bus, scenario, sim::SimComponentConfig{}, [&](const sim::Summary&) { bus.stop(); });
-  force_estimator::ForceEstimatorComponent estimator(bus, fe);
-  mapping::MappingComponent mapping(bus, mapping_cfg);
+  // Every component on a ComponentBus of its own, through which network and process
+  // faults act; the builders rebuild one after a restart fault (in this order at start).
+  std::optional<sim::SimComponent> sim_slot;
+  std::optional<force_estimator::ForceEstimatorComponent> estimator;
+  std::optional<mapping::MappingComponent> mapping;
   std::optional<frontend::FrontendComponent> frontend;
-  if (!tracking) frontend.emplace(bus, frontend_cfg);
-  corridor::CorridorComponent corridor(bus, corridor_cfg);
-  nmpc::NmpcComponent nmpc(bus, nmpc_cfg);
+  std::optional<corridor::CorridorComponent> corridor;
+  std::optional<nmpc::NmpcComponent> nmpc;
+  std::vector<ComponentSlot> slots;
+  slots.push_back({"sim", nullptr, [&](Bus& b) {
+                     sim_slot.emplace(b, scenario, sim::SimComponentConfig{}, [&](const sim::Summary&) { bus.stop(); });
+                   }, [&] { sim_slot.reset(); }});
+  slots.push_back({"force_estimator", nullptr, [&](Bus& b) { estimator.emplace(b, fe); }, [&] { estimator.reset(); }});
+  slots.push_back({"mapping", nullptr, [&](Bus& b) { mapping.emplace(b, mapping_cfg); }, [&] { mapping.reset(); }});
+  if (!tracking)
+    slots.push_back({"frontend", nullptr, [&](Bus& b) { frontend.emplace(b, frontend_cfg); }, [&] { frontend.reset(); }});
+  slots.push_back({"corridor", nullptr, [&](Bus& b) { corridor.emplace(b, corridor_cfg); }, [&] { corridor.reset(); }});
+  slots.push_back({"nmpc", nullptr, [&](Bus& b) { nmpc.emplace(b, nmpc_cfg); }, [&] { nmpc.reset(); }});
+  for (ComponentSlot& slot : slots) slot.start(bus, spec.seed);
+  const sim::SimComponent& sim = *sim_slot;
 
   TrialResult r;
   auto goal_pub = bus.advertise<msg::Goal>("goal");
@@ -291,12 +379,23 @@ TrialResult run_trial_here(const TrialSpec& spec) {
   bus.subscribe<msg::PlannerStatus>("planner_status", [&](const msg::PlannerStatus& s) {
     if (s.state() == msg::PLANNER_REPLAN && s.previous() != msg::PLANNER_REPLAN) ++r.replans;
   });
+  struct Counter {
+    uint64_t base = 0, last = 0;
+  };
+  Counter counters[4];
   bus.subscribe<msg::NmpcStatus>("nmpc_status", [&](const msg::NmpcStatus& s) {
     r.nmpc_ms.push_back(s.cycle_ms());
-    r.corridor_fallbacks = static_cast<int>(s.corridor_fallbacks());
-    r.brake_events = static_cast<int>(s.brake_events());
-    r.rejected_corridors = static_cast<int>(s.rejected_corridors());
-    r.refused_forces = static_cast<int>(s.refused_forces());
+    // Per-process counters: a restarted NMPC starts from 0 again.
+    const bool restarted = s.corridor_fallbacks() < counters[0].last || s.brake_events() < counters[1].last ||
+                           s.rejected_corridors() < counters[2].last || s.refused_forces() < counters[3].last;
+    const uint64_t now_values[4] = {s.corridor_fallbacks(), s.brake_events(), s.rejected_corridors(),
+                                    s.refused_forces()};
+    int* totals[4] = {&r.corridor_fallbacks, &r.brake_events, &r.rejected_corridors, &r.refused_forces};
+    for (int i = 0; i < 4; ++i) {
+      if (restarted) counters[i].base += counters[i].last;
+      counters[i].last = now_values[i];
+      *totals[i] = static_cast<int>(counters[i].base + counters[i].last);
+    }
     if (s.health() == msg::NMPC_FAILED && s.path_id() != 0) ++r.nmpc_failures;
     // A FAILED cycle did not solve (no odometry yet, e.g. before the estimator settles).
     if (s.path_id() != 0 && s.constraint_source() == msg::CONSTRAINT_NONE && !s.braking() &&
@@ -337,7 +436,7 @@ TrialResult run_trial_here(const TrialSpec& spec) {
     ts.clearance_m = g.clearance();
     r.trace.push_back(ts);
   });
-  FaultInjector injector(bus, spec.fault);
+  FaultInjector injector(bus, spec.fault, &slots, spec.seed);
   if (spec.on_bus) spec.on_bus(bus);
 
   // A margin past the time limit: the sim ends the run itself at its limit.
@@ -367,6 +466,8 @@ TrialResult run_trial_here(const TrialSpec& spec) {
   r.min_clearance_m = s.min_clearance_m;
   r.sim_time_s = s.sim_time_s;
   r.summary_json = s.to_json();
+  for (const ComponentSlot& slot : slots)
+    if (slot.bus) r.lost_deliveries += static_cast<int64_t>(slot.bus->dropped());
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }

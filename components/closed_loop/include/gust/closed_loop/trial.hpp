@@ -94,6 +94,7 @@ struct TrialResult {
   int rejected_corridors = 0;
   int refused_forces = 0;
   int nmpc_failures = 0;
+  int64_t lost_deliveries = 0;     // a loss fault's dropped deliveries (components alive at the end)
   std::vector<double> nmpc_ms;     // nmpc_status.cycle_ms of every solve
   double sim_time_s = 0.0;
   double wall_s = 0.0;
