@@ -16,6 +16,9 @@
 // and corridor + NMPC fly it. Success: no collision until the time limit and the
 // reference's end point reached; traj_time_s = reference start -> that arrival.
 //
+// Every component runs on a ComponentBus of its own (component_bus.hpp) over the trial's
+// LockstepBus, so a fault plan can lose, delay, freeze or restart it.
+//
 // The front-end's geofence is the scenario's world box shrunk by 0.5 m (above the ground):
 // the flying area a user would configure.
 //
