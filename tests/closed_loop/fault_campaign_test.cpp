@@ -158,6 +158,7 @@ TEST(FaultPlan, LoadsStrictlyAndNamesTheProblem) {
   EXPECT_NE(error("faults:\n  - {name: a, kind: freeze, component: nmpc, topic: imu}\n").find("loss and delay"),
             std::string::npos);
   EXPECT_NO_THROW(load_fault_plan(GUST_SOURCE_DIR "/config/faults/campaign.yaml"));
+  EXPECT_NO_THROW(load_fault_plan(GUST_SOURCE_DIR "/config/faults/sensor_loss.yaml"));
 }
 
 }  // namespace
