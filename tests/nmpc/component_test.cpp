@@ -591,6 +591,37 @@ TEST(NmpcComponent, TheReachableSetUsesThePublishedResidualBound) {
   EXPECT_GT(q_large[5], 3.0 * q_small[5]);  // zz
 }
 
+// A force estimate the gate refuses (a jump beyond its uncertainty) leaves the force in
+// doubt: the reachable set covers the most the bound allows until estimates are accepted
+// again (here: once the jump has persisted as a step).
+TEST(NmpcComponent, WhileForcesAreRefusedTheReachableSetUsesItsMaximumBound) {
+  Loop loop(scenario("hover.yaml"));
+  double force_y = 0.0;
+  loop.bus.timer(50 * kNsPerMs, [&] {
+    msg::ExternalForce f;
+    f.header(msgs::make_header(loop.bus.now(), 0, "world"));
+    f.force(msgs::to_msg(Eigen::Vector3d(0.0, force_y, 0.0)));
+    f.nominal_force(f.force());
+    f.residual_bound(msgs::to_msg(Eigen::Vector3d::Constant(0.1)));
+    f.nominal_valid(true);
+    f.valid(true);
+    f.status(msg::ESTIMATE_OK);
+    f.sigma(msgs::to_msg(Eigen::Vector3d::Constant(0.1)));
+    loop.force_pub.publish(f);
+  });
+  loop.bus.run_until(1000 * kNsPerMs);
+  ASSERT_FALSE(loop.statuses.samples.empty());
+  EXPECT_TRUE(vec(loop.statuses.samples.back().disturbance_bound()).isApprox(Eigen::Vector3d::Constant(0.3), 1e-12));
+  force_y = 3.6;  // beyond the gate's 3 m/s^2 jump floor: refused until it persists
+  loop.bus.run_until(1110 * kNsPerMs);
+  EXPECT_GE(loop.statuses.samples.back().refused_forces(), 1u);
+  EXPECT_TRUE(vec(loop.statuses.samples.back().disturbance_bound()).isApprox(Eigen::Vector3d::Constant(1.5), 1e-12))
+      << vec(loop.statuses.samples.back().disturbance_bound()).transpose();
+  loop.bus.run_until(2000 * kNsPerMs);  // confirmed as a step and accepted
+  EXPECT_TRUE(vec(loop.statuses.samples.back().disturbance_bound()).isApprox(Eigen::Vector3d::Constant(0.3), 1e-12))
+      << vec(loop.statuses.samples.back().disturbance_bound()).transpose();
+}
+
 std::vector<double> setpoint_trace() {
   Loop loop(scenario("hover.yaml"));
   const msg::ReferencePath path = straight_path(2, {0, 0, 1.2}, {1.5, 0.5, 1.4}, 1.0, 1.0, 300 * kNsPerMs);

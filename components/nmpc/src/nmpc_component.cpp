@@ -300,6 +300,10 @@ Eigen::Vector3d NmpcComponent::disturbance_bound(TimeNs now) const {
   // No usable estimate: the force is unknown, cover the most the bound allows.
   if (!have_force_ || now - force_received_ > from_sec(config_.force_timeout_s))
     return Eigen::Vector3d::Constant(config_.disturbance_bound_max);
+  // Estimates being refused (a jump beyond their uncertainty, until it persists as a step):
+  // the force is in doubt just the same, whatever the last accepted bound was.
+  if (!force_refused_.empty() && now - force_refused_at_ <= from_sec(config_.force_timeout_s))
+    return Eigen::Vector3d::Constant(config_.disturbance_bound_max);
   return force_bound_;
 }
 

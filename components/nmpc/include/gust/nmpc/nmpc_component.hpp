@@ -19,7 +19,9 @@
 //     reason until an estimate is accepted again (at most force_timeout_s). The FRS disturbance bound per axis
 //     (`adaptive_disturbance_bound`): residual_bound + |nominal - b_ext| clamped to
 //     [`disturbance_bound_min`, `disturbance_bound_max`]; the maximum while no usable
-//     estimate is fresh; frs.disturbance_bound when not adaptive or without statistics.
+//     estimate is fresh and while estimates are being refused (the force is in doubt,
+//     e.g. the first keyframes of a real step); frs.disturbance_bound when not adaptive or
+//     without statistics.
 //   reference_path (msg::ReferencePath, latched): stage k takes the path at
 //     t_k = t0 + k ts (linear between samples; yaw unwrapped; after the end: the end
 //     position at rest). path_end_in_horizon when the end is before t_N and the path
