@@ -9,67 +9,31 @@
 
 #include <chrono>
 #include <filesystem>
-#include <regex>
 #include <thread>
 
 #include "../common/child_process.hpp"
+#include "demo_launch.hpp"
 
 namespace {
 
 using gust::testing::ChildProcess;
+using gust::testing::count;
+using gust::testing::demo_launch_args;
+using gust::testing::json_field;
+using gust::testing::sim_summary;
+using gust::testing::started_pids;
+using gust::testing::tail;
 
 constexpr double kWallLimitS = 90.0;  // the issue's bound for the real-time flight
-
-std::vector<std::string> launch_args(const std::string& domain, const std::string& log_dir) {
-  return {GUST_LAUNCH,     GUST_SOURCE_DIR "/config/launch/demo.yaml",
-          "--root",        GUST_SOURCE_DIR,
-          "--domain",      domain,
-          "--set",         "record.enabled=false",
-          "--log-dir",     log_dir};
-}
-
-// The sim's JSON summary: its stdout line "[sim] {...}".
-std::string sim_summary(const std::string& out) {
-  static const std::regex re(R"(\n\[sim\] (\{"success".*\}))");
-  std::string last;
-  for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator(); ++it)
-    last = (*it)[1];
-  return last;
-}
-
-std::string field(const std::string& json, const std::string& key) {
-  std::smatch m;
-  if (std::regex_search(json, m, std::regex("\"" + key + "\":(\"[^\"]*\"|[^,}]*)"))) return m[1];
-  return "";
-}
-
-std::vector<int> started_pids(const std::string& out, const std::string& name) {
-  std::vector<int> pids;
-  const std::regex re("\\[launch\\] started " + name + " \\(pid ([0-9]+)\\)");
-  for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator(); ++it)
-    pids.push_back(std::stoi((*it)[1]));
-  return pids;
-}
-
-size_t count(const std::string& s, const std::string& part) {
-  size_t n = 0;
-  for (size_t at = s.find(part); at != std::string::npos; at = s.find(part, at + 1)) ++n;
-  return n;
-}
-
-// The end of the output, for failure messages.
-std::string tail(const std::string& s, size_t chars = 6000) {
-  return s.size() <= chars ? s : "..." + s.substr(s.size() - chars);
-}
 
 void expect_goal_reached_safely(const std::string& out) {
   const std::string summary = sim_summary(out);
   ASSERT_FALSE(summary.empty()) << "no sim summary\n" << tail(out);
-  EXPECT_EQ(field(summary, "collision"), "false") << summary;
-  EXPECT_EQ(field(summary, "end_reason"), "\"goal_reached\"") << summary;
-  EXPECT_EQ(field(summary, "goals_reached"), "1") << summary;
-  EXPECT_EQ(field(summary, "goals_total"), "1") << summary;
-  EXPECT_GT(std::stod(field(summary, "min_clearance_m")), 0.0) << summary;
+  EXPECT_EQ(json_field(summary, "collision"), "false") << summary;
+  EXPECT_EQ(json_field(summary, "end_reason"), "\"goal_reached\"") << summary;
+  EXPECT_EQ(json_field(summary, "goals_reached"), "1") << summary;
+  EXPECT_EQ(json_field(summary, "goals_total"), "1") << summary;
+  EXPECT_GT(std::stod(json_field(summary, "min_clearance_m")), 0.0) << summary;
   EXPECT_NE(out.find("[launch] ended (ended_by): sim exited with code 0"), std::string::npos) << tail(out);
 }
 
@@ -77,7 +41,7 @@ TEST(LaunchFlight, TheDemoFliesToTheGoalOverDdsInRealTime) {
   const std::string logs = std::filesystem::absolute("launch_flight_logs").string();
   std::filesystem::remove_all(logs);
   const auto t0 = std::chrono::steady_clock::now();
-  ChildProcess launch(launch_args("80", logs), "launch_flight.log");
+  ChildProcess launch(demo_launch_args("80", logs), "launch_flight.log");
   const int rc = launch.wait(kWallLimitS);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string out = launch.output();
@@ -98,7 +62,7 @@ TEST(LaunchFlight, KillingTheFrontendMidFlightIsSurvivedAndTheFlightCompletes) {
   const std::string logs = std::filesystem::absolute("launch_kill_logs").string();
   std::filesystem::remove_all(logs);
   const auto t0 = std::chrono::steady_clock::now();
-  ChildProcess launch(launch_args("81", logs), "launch_kill.log");
+  ChildProcess launch(demo_launch_args("81", logs), "launch_kill.log");
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
 
   // Mid-flight: the frontend has sent its third path (the vehicle is on its way, about
