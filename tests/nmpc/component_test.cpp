@@ -125,6 +125,7 @@ struct Loop {
   Recorder<msg::NmpcPrediction> predictions{bus, "nmpc_prediction"};
   Recorder<msg::GroundTruth> truth{bus, "ground_truth"};
   bool forward_force = false;
+  bool forward_odometry = true;  // false: the estimator is gone
   TimeNs last_force = -kNsPerSec;
 
   explicit Loop(const sim::Scenario& s, const NmpcComponentConfig& config = {})
@@ -143,7 +144,7 @@ struct Loop {
     o.orientation(g.orientation());
     o.angular_velocity(g.angular_velocity());
     o.status(msg::ESTIMATE_OK);
-    odom_pub.publish(o);
+    if (forward_odometry) odom_pub.publish(o);
     if (forward_force && g.header().stamp_ns() - last_force >= 50 * kNsPerMs) {
       last_force = g.header().stamp_ns();
       msg::ExternalForce f;
@@ -395,6 +396,60 @@ TEST(NmpcComponent, LostOdometryIsReportedAndTheSetpointHoldsTheLastPrediction) 
   EXPECT_LT((vec(sp.position()) - Eigen::Vector3d(0, 0, 1)).norm(), 1e-3);
   EXPECT_EQ(vec(sp.velocity()).norm(), 0.0);
   EXPECT_FALSE(sp.attitude_valid());
+}
+
+// The estimator dies at 1.5 m/s: the setpoints stop along the last prediction at the
+// 2 m/s^2 braking rate and stay there, instead of flying the prediction's tail open loop
+// for its 1 s horizon and then jumping to rest at its end.
+TEST(NmpcComponent, OdometryLostMidFlightStopsAlongTheLastPrediction) {
+  Loop loop(scenario("hover.yaml"));
+  loop.forward_force = true;
+  const Eigen::Vector3d a(0, 0, 1.2), b(8, 0, 1.2);
+  const msg::ReferencePath path = straight_path(3, a, b, 1.5, 1.0, kNsPerSec);
+  const Eigen::Vector3d lo(-1.0, -0.6, 0.7), hi(9.0, 0.6, 1.8);
+  loop.bus.run_until(kNsPerSec - 100 * kNsPerMs);
+  loop.path_pub.publish(path);
+  loop.corridor_pub.publish(one_box_corridor(path, box(lo, hi)));
+  const TimeNs lost = 4 * kNsPerSec;  // cruising at 1.5 m/s
+  loop.bus.run_until(lost);
+  const Eigen::Vector3d p_lost = vec(loop.truth.samples.back().position());
+  const double v_lost = vec(loop.truth.samples.back().velocity()).norm();
+  ASSERT_GT(v_lost, 1.3);
+  loop.forward_odometry = false;
+  loop.bus.run_until(lost + 4 * kNsPerSec);
+
+  // The setpoints after the odometry timeout: slowing down, then still.
+  const TimeNs stop_began = lost + from_sec(loop.nmpc.config().odometry_timeout_s) + 60 * kNsPerMs;
+  double previous_speed = std::numeric_limits<double>::infinity();
+  size_t n = 0;
+  for (const auto& sp : loop.setpoints.samples) {
+    if (sp.header().stamp_ns() < stop_began) continue;
+    ++n;
+    const double speed = vec(sp.velocity()).norm();
+    EXPECT_LE(speed, previous_speed + 1e-3) << "at " << to_sec(sp.header().stamp_ns()) << " s";
+    EXPECT_LT(vec(sp.acceleration()).norm(), 2.5) << "at " << to_sec(sp.header().stamp_ns()) << " s";
+    EXPECT_FALSE(sp.attitude_valid());
+    previous_speed = speed;
+  }
+  ASSERT_GT(n, 300u);
+  const auto& last = loop.setpoints.samples.back();
+  EXPECT_EQ(vec(last.velocity()).norm(), 0.0);
+  // It stops within the braking distance from where the odometry stopped (plus the
+  // odometry timeout flown at speed), on the path, and the vehicle with it.
+  const Eigen::Vector3d stop = vec(last.position());
+  const double travel = (stop - p_lost).norm();
+  std::printf("odometry lost at %.2f m/s: the setpoints stop %.2f m further on\n", v_lost, travel);
+  EXPECT_LT(travel, v_lost * v_lost / (2 * 2.0) + v_lost * 0.3 + 0.1);
+  EXPECT_LT(std::abs(stop.y()), 0.05);
+  EXPECT_NEAR(stop.z(), 1.2, 0.05);
+  const Eigen::Vector3d p_end = vec(loop.truth.samples.back().position());
+  EXPECT_LT((p_end - stop).norm(), 0.05);
+  EXPECT_LT(vec(loop.truth.samples.back().velocity()).norm(), 0.05);
+  for (const auto& g : loop.truth.samples) {
+    const Eigen::Vector3d p = vec(g.position());
+    EXPECT_GT(std::min((p - lo).minCoeff(), (hi - p).minCoeff()), 0.3) << "at " << to_sec(g.header().stamp_ns());
+  }
+  EXPECT_EQ(loop.statuses.samples.back().reason(), "no fresh odometry");
 }
 
 TEST(NmpcComponent, ReplanRequestWhenTheReferenceIsOutOfReach) {

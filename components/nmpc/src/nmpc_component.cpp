@@ -352,7 +352,7 @@ void NmpcComponent::build_reference(TimeNs t0, const Eigen::Vector3d& p_meas, co
     ++counters_.brake_events;
     // Hold where a 2 m/s^2 stop ends, when the holding polytope allows it.
     const double speed = v_meas.norm();
-    brake_position_ = p_meas + v_meas * (speed / (2.0 * 2.0));
+    brake_position_ = p_meas + v_meas * (speed / (2.0 * kStopDeceleration));
     if (fallback && !contains(fallback->polytopes[fallback_start], brake_position_)) brake_position_ = p_meas;
     if (!fallback) brake_position_ = p_meas;
     brake_yaw_ = wrap_angle(odometry_[kYaw]);
@@ -427,8 +427,13 @@ void NmpcComponent::on_cycle() {
   if (!have_odometry_ || now - odometry_received_ > timeout) {
     ++counters_.skipped_cycles;
     if (have_odometry_) warn("no fresh odometry: not solving");
+    if (have_prediction_ && !blind_stop_) begin_blind_stop(now);
     publish_status(now, msg::NMPC_FAILED, "no fresh odometry", false, 0.0);
     return;
+  }
+  if (blind_stop_) {
+    blind_stop_ = false;
+    spdlog::info("nmpc: odometry back, solving again");
   }
   const TimeNs t0 = std::clamp(odometry_stamp_, now - timeout, now);
   const Eigen::Vector3d p_meas = odometry_.segment<3>(kPos);
@@ -607,6 +612,25 @@ State NmpcComponent::sample_prediction(double tau, Input* u) const {
   return x;
 }
 
+void NmpcComponent::begin_blind_stop(TimeNs now) {
+  blind_stop_ = true;
+  blind_t0_ = now;
+  blind_tau0_ = std::clamp(to_sec(now - prediction_t0_), 0.0, kN * config_.nmpc.model.ts);
+  Input u;
+  const State x = sample_prediction(blind_tau0_, &u);
+  const double speed = x.segment<3>(kVel).norm();
+  blind_duration_ = std::max(speed / kStopDeceleration, 1e-3);
+  spdlog::warn("nmpc: odometry lost: stopping along the last prediction from {:.2f} m/s at ({:.2f}, {:.2f}, {:.2f})",
+               speed, x[kPos], x[kPos + 1], x[kPos + 2]);
+}
+
+// The blind stop's time along the prediction, t s after it began: tau0 + t - t^2 / (2 T)
+// up to T (the speed scaled by 1 - t / T), then still.
+double NmpcComponent::blind_stop_tau(double t) const {
+  const double s = std::clamp(t, 0.0, blind_duration_);
+  return blind_tau0_ + s - s * s / (2.0 * blind_duration_);
+}
+
 void NmpcComponent::on_setpoint_tick() {
   if (!have_prediction_) return;
   const TimeNs now = bus_.now();
@@ -615,7 +639,25 @@ void NmpcComponent::on_setpoint_tick() {
   msg::TrajectorySetpoint sp;
   sp.header(msgs::make_header(now, setpoint_seq_++, "world"));
   sp.source_id(msgs::kNmpcSetpointSource);
-  if (tau >= horizon) {
+  if (blind_stop_) {
+    // Odometry lost: along the last prediction's path, slowing down to a stop.
+    const double t = to_sec(now - blind_t0_), dt = 0.01;
+    auto velocity_at = [&](double ti) {
+      Input u;
+      const double scale = std::max(0.0, 1.0 - ti / blind_duration_);
+      return Eigen::Vector3d(sample_prediction(blind_stop_tau(ti), &u).segment<3>(kVel) * scale);
+    };
+    Input u;
+    const State x = sample_prediction(blind_stop_tau(t), &u);
+    const Eigen::Vector3d v = velocity_at(t);
+    const Eigen::Vector3d a = t >= blind_duration_ ? Eigen::Vector3d::Zero() : Eigen::Vector3d((velocity_at(t + dt) - v) / dt);
+    sp.position(msgs::to_msg(Eigen::Vector3d(x.segment<3>(kPos))));
+    sp.velocity(msgs::to_msg(v));
+    sp.acceleration(msgs::to_msg(Eigen::Vector3d(a - prediction_force_)));
+    sp.yaw(wrap_angle(x[kYaw]));
+    sp.yaw_rate(0.0);
+    sp.attitude_valid(false);
+  } else if (tau >= horizon) {
     // Past the prediction (odometry lost): rest at its last stage against the known force.
     const State& x = prediction_.x[kN];
     sp.position(msgs::to_msg(Eigen::Vector3d(x.segment<3>(kPos))));

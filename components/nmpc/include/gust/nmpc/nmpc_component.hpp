@@ -55,9 +55,15 @@
 //     must produce beyond gravity and rotor drag (a tracking controller with drag
 //     compensation, as the sim's autopilot, then commands thrust T along R e3, and the
 //     force's compensation is in it). yaw (wrapped), yaw_rate = commanded yaw-angle rate;
-//     attitude, body_rates (Euler rates mapped to body rates), thrust filled. Beyond the
-//     prediction's end (odometry lost for > 1 s) the last stage at rest. Nothing before
-//     the first solve (the autopilot holds its start pose).
+//     attitude, body_rates (Euler rates mapped to body rates), thrust filled. Odometry
+//     lost (no solve for odometry_timeout_s): the setpoints stop along the last
+//     prediction's path, at kStopDeceleration (2 m/s^2) from its speed then, then stay
+//     there (velocity 0, acceleration against the known force, attitude_valid false)
+//     until odometry returns -- never flying the prediction's unverified tail open loop
+//     (found by tests/launch/chaos_flight_test.cpp: SIGKILLing gust_force_estimator
+//     mid-flight, the last prediction carried the vehicle out of the world's top). Beyond
+//     the prediction's end without a stop (no solve for 1 s) the last stage at rest.
+//     Nothing before the first solve (the autopilot holds its start pose).
 //   nmpc_prediction (sensor), per solve: N + 1 stages from t0 every ts with the safe
 //     ellipsoid Q_k, the inputs (stage N repeats input N-1) and the polytope index.
 //   nmpc_status (command), per control cycle: health (IDLE holding without a path, OK,
@@ -152,6 +158,8 @@ class NmpcComponent {
   // The stored prediction tau seconds after its stage 0 (clamped to the horizon) and the
   // input applied then.
   State sample_prediction(double tau, Input* u) const;
+  void begin_blind_stop(TimeNs now);
+  double blind_stop_tau(double t) const;
   void publish_prediction(TimeNs t0);
   void publish_status(TimeNs t0, msg::NmpcHealth health, const std::string& reason, bool replan,
                       double tracking_error);
@@ -204,6 +212,12 @@ class NmpcComponent {
   NmpcSummary summary_;
   bool have_prediction_ = false;
   TimeNs prediction_t0_ = 0;
+  // Odometry lost: the setpoints stop along the last prediction (begin_blind_stop).
+  static constexpr double kStopDeceleration = 2.0;  // m/s^2, of the blind stop and the brake to a hold
+  bool blind_stop_ = false;
+  TimeNs blind_t0_ = 0;
+  double blind_tau0_ = 0.0;      // s into the prediction where the stop began
+  double blind_duration_ = 0.0;  // s, speed / kStopDeceleration
   Eigen::Vector3d prediction_force_ = Eigen::Vector3d::Zero();  // b_ext of the prediction
   TimeNs last_solve_ = 0;
   bool solved_before_ = false;
