@@ -46,7 +46,7 @@ COPY --from=build /opt/gust/config /opt/gust/config
 # every container of one host shares its Fast DDS shared-memory segments (same user).
 RUN groupadd --system --gid 10001 gust \
  && useradd --system --uid 10001 --gid gust --home-dir /var/lib/gust --create-home gust \
- && mkdir -p /var/lib/gust/bags && chown gust:gust /var/lib/gust/bags \
+ && mkdir -p /var/lib/gust/bags /var/lib/gust/mapping && chown gust:gust /var/lib/gust/bags /var/lib/gust/mapping \
  && /opt/gust/bin/gust_topic --version
 ENV PATH=/opt/gust/bin:${PATH} \
     FASTRTPS_DEFAULT_PROFILES_FILE=/opt/gust/config/dds/local.xml

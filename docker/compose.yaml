@@ -45,12 +45,18 @@ x-gust-healthcheck-timing: &gust-healthcheck-timing
 services:
   mapping:
     <<: *gust-service
+    # The map across restarts (restart: on-failure): the state file lives in a volume, so
+    # a restarted container continues the map instead of flying on an empty one (unknown
+    # space counts as free to the planners); one older than state_max_age_s
+    # (config/mapping.yaml) is not restored.
     command: [gust_mapping, --config, /opt/gust/config/mapping.yaml,
+              --state-file, /var/lib/gust/mapping/map.state,
               --vehicle, "${GUST_VEHICLE:-uav1}", --domain, "${GUST_DOMAIN:-100}",
               --log-level, "${GUST_LOG_LEVEL:-info}"]
     volumes:
       - ../config/mapping.yaml:/opt/gust/config/mapping.yaml:ro
       - ../config/dds:/opt/gust/config/dds:ro
+      - mapping_state:/var/lib/gust/mapping
     healthcheck:
       <<: *gust-healthcheck-timing
       # The latched map: there as soon as something is mapped.
@@ -167,3 +173,4 @@ services:
 
 volumes:
   bags:
+  mapping_state:

@@ -18,7 +18,11 @@ processes:
   - name: mapping
     app: gust_mapping
     nice: -5                 # real time: ahead of builds and benchmarks on a loaded machine
-    args: [--config, config/mapping.yaml]
+    # The map across restarts (config/mapping.yaml, state_file): a restarted mapper with
+    # an empty map lets the planners through walls not seen again yet. scripts/demo and
+    # the flight tests put it into the launch's log folder; a file older than
+    # state_max_age_s (bus clock) is not restored.
+    args: [--config, config/mapping.yaml, --state-file, build/demo-mapping.state]
     restart: on-failure      # never | on-failure | always
     max_restarts: 3
     required: true

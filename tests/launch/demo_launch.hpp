@@ -10,13 +10,16 @@
 namespace gust::testing {
 
 // gust_launch on the demo launch file on DDS domain `domain`, without the recorder, logs
-// into `log_dir`; `overrides` are further --set overrides ("nmpc.max_restarts=20").
+// and the mapping state file into `log_dir`; `overrides` are further --set overrides
+// ("nmpc.max_restarts=20").
 inline std::vector<std::string> demo_launch_args(const std::string& domain, const std::string& log_dir,
                                                  const std::vector<std::string>& overrides = {}) {
   std::vector<std::string> args = {GUST_LAUNCH, GUST_SOURCE_DIR "/config/launch/demo.yaml",
                                    "--root",    GUST_SOURCE_DIR,
                                    "--domain",  domain,
                                    "--set",     "record.enabled=false",
+                                   "--set",     "mapping.args=[--config, config/mapping.yaml, --state-file, " +
+                                                    log_dir + "/mapping.state]",
                                    "--log-dir", log_dir};
   for (const auto& o : overrides) {
     args.push_back("--set");

@@ -3,6 +3,7 @@ add_executable(gust_mapping_tests
   builder_test.cpp
   view_test.cpp
   internals_test.cpp
+  state_test.cpp
 )
 # internals_test.cpp checks the builder's private fast paths against OctoMap directly.
 target_include_directories(gust_mapping_tests PRIVATE ${PROJECT_SOURCE_DIR}/components/mapping/src)
@@ -17,4 +18,12 @@ if(TARGET gust_sim_lib)
     gust_warnings)
   target_compile_definitions(gust_mapping_sim_world_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(gust_mapping_sim_world_tests)
+endif()
+
+# The component (bus + messages): its state file across restarts, on a LockstepBus.
+if(TARGET gust_mapping_component)
+  add_executable(gust_mapping_component_tests component_state_test.cpp)
+  target_link_libraries(gust_mapping_component_tests PRIVATE gust_mapping_component GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_mapping_component_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(gust_mapping_component_tests)
 endif()

@@ -206,6 +206,8 @@ TrialResult run_trial_here(const TrialSpec& spec) {
   // Lockstep trials are reproducible: bound the solve by iterations only, not wall time.
   fe.estimator.max_solve_time_s = 10.0;
   auto mapping_cfg = load_component_config<mapping::MappingComponentConfig>(spec.config_dir, "mapping");
+  // One process, no restarts: no state file (trials neither read nor leave one).
+  mapping_cfg.state_file.clear();
   auto frontend_cfg = load_component_config<frontend::FrontendComponentConfig>(spec.config_dir, "frontend");
   auto corridor_cfg = load_component_config<corridor::CorridorComponentConfig>(spec.config_dir, "corridor");
   auto nmpc_cfg = load_component_config<nmpc::NmpcComponentConfig>(spec.config_dir, "nmpc");

@@ -5,8 +5,13 @@
 #include <pcl/point_types.h>
 
 #include <chrono>
+#include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <istream>
+#include <ostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "gust_octree.hpp"
@@ -37,6 +42,30 @@ bool pose_valid(const Eigen::Isometry3d& pose) {
   const Eigen::Matrix3d r = pose.linear();
   return (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-3 &&
          r.determinant() > 0;
+}
+
+constexpr const char* kStateFormat = "gust_mapping_state 1";
+constexpr size_t kMaxStateBytes = size_t{1} << 30;  // 1 GiB: far beyond any local window
+
+uint64_t fnv1a64(const std::string& bytes) {
+  uint64_t h = 14695981039346656037ull;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+// Reads one header line (at most 255 characters) into buf; false at end, error or overlong.
+bool read_line(std::istream& in, char (&buf)[256]) {
+  in.getline(buf, sizeof(buf));
+  return !in.fail();
+}
+
+// Whether sscanf matched `want` fields and consumed the whole line (its format ends with
+// %n into *used, read here, after the call).
+bool whole(const char* line, int matched, int want, const int* used) {
+  return matched == want && *used > 0 && static_cast<size_t>(*used) == std::strlen(line);
 }
 
 }  // namespace
@@ -301,6 +330,111 @@ TimeNs MapBuilder::latest_stamp() const { return impl_->latest_stamp; }
 Eigen::Vector3d MapBuilder::vehicle_position() const { return impl_->vehicle; }
 const MapCounters& MapBuilder::counters() const { return impl_->counters; }
 const MapBuilderConfig& MapBuilder::config() const { return impl_->config; }
+
+std::string MapBuilder::save_state(std::ostream& out) const noexcept {
+  try {
+    const Impl& m = *impl_;
+    std::ostringstream data;
+    m.tree->writeData(data);
+    if (!data) return "cannot serialise the octree";
+    const std::string bytes = data.str();
+    char head[1024];
+    std::snprintf(head, sizeof(head),
+                  "%s\nresolution %.17g\nstamp_ns %" PRId64 "\nrevision %" PRIu64
+                  "\nvehicle %.17g %.17g %.17g\ncrop_center %d %.17g %.17g %.17g\noctree_bytes %zu fnv1a64 "
+                  "%016" PRIx64 "\n",
+                  kStateFormat, m.config.resolution, static_cast<int64_t>(m.latest_stamp), m.revision,
+                  m.vehicle.x(), m.vehicle.y(), m.vehicle.z(), m.have_prune_center ? 1 : 0, m.prune_center.x(),
+                  m.prune_center.y(), m.prune_center.z(), bytes.size(), fnv1a64(bytes));
+    out << head;
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) return "write error";
+    return "";
+  } catch (const std::exception& e) {
+    return std::string("cannot save the map state: ") + e.what();
+  } catch (...) {
+    return "cannot save the map state";
+  }
+}
+
+std::string MapBuilder::restore_state(std::istream& in) noexcept {
+  try {
+    char line[256];
+    int used = 0;
+    if (!read_line(in, line) || std::strcmp(line, kStateFormat) != 0)
+      return std::string("not a map state (its first line is not '") + kStateFormat + "')";
+    auto field = [&](const char* name) { return std::string("bad or missing '") + name + "' line"; };
+    double res = 0;
+    if (!read_line(in, line) || !whole(line, std::sscanf(line, "resolution %lf%n", &res, &used), 1, &used) ||
+        !std::isfinite(res))
+      return field("resolution");
+    if (std::abs(res - impl_->config.resolution) > 1e-9 * impl_->config.resolution) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "resolution %g m, this map's is %g m", res, impl_->config.resolution);
+      return buf;
+    }
+    int64_t stamp = 0;
+    used = 0;
+    if (!read_line(in, line) || !whole(line, std::sscanf(line, "stamp_ns %" SCNd64 "%n", &stamp, &used), 1, &used) ||
+        stamp < 0)
+      return field("stamp_ns");
+    uint64_t revision = 0;
+    used = 0;
+    if (!read_line(in, line) || !whole(line, std::sscanf(line, "revision %" SCNu64 "%n", &revision, &used), 1, &used))
+      return field("revision");
+    Eigen::Vector3d vehicle, crop;
+    used = 0;
+    if (!read_line(in, line) ||
+        !whole(line, std::sscanf(line, "vehicle %lf %lf %lf%n", &vehicle.x(), &vehicle.y(), &vehicle.z(), &used), 3,
+               &used) ||
+        !vehicle.allFinite())
+      return field("vehicle");
+    int have_crop = 0;
+    used = 0;
+    if (!read_line(in, line) ||
+        !whole(line,
+               std::sscanf(line, "crop_center %d %lf %lf %lf%n", &have_crop, &crop.x(), &crop.y(), &crop.z(), &used),
+               4, &used) ||
+        (have_crop != 0 && have_crop != 1) || !crop.allFinite())
+      return field("crop_center");
+    size_t size = 0;
+    uint64_t sum = 0;
+    used = 0;
+    if (!read_line(in, line) ||
+        !whole(line, std::sscanf(line, "octree_bytes %zu fnv1a64 %" SCNx64 "%n", &size, &sum, &used), 2, &used) ||
+        size > kMaxStateBytes)
+      return field("octree_bytes");
+    std::string bytes(size, '\0');
+    in.read(bytes.data(), static_cast<std::streamsize>(size));
+    if (static_cast<size_t>(in.gcount()) != size)
+      return "truncated: " + std::to_string(in.gcount()) + " of " + std::to_string(size) + " octree bytes";
+    if (in.peek() != std::char_traits<char>::eof()) return "trailing bytes after the octree";
+    if (fnv1a64(bytes) != sum) return "corrupt: the octree bytes do not match their checksum";
+
+    // The checksum vouches for bytes save_state wrote; OctoMap's reader trusts its input.
+    auto tree = make_tree(impl_->config);
+    if (size > 0) {
+      std::istringstream data(bytes);
+      tree->readData(data);
+      if (!data || data.peek() != std::char_traits<char>::eof()) return "corrupt: the octree does not parse";
+    }
+    Impl& m = *impl_;
+    m.tree = std::move(tree);
+    m.revision = revision;
+    m.latest_stamp = stamp;
+    m.vehicle = vehicle;
+    m.have_prune_center = have_crop == 1;
+    m.prune_center = crop;
+    return "";
+  } catch (const std::exception& e) {
+    return std::string("cannot restore the map state: ") + e.what();
+  } catch (...) {
+    return "cannot restore the map state";
+  }
+}
+
+void MapBuilder::skip_revisions(uint64_t n) { impl_->revision += n; }
 
 void MapBuilder::clear() {
   impl_->tree = make_tree(impl_->config);

@@ -31,6 +31,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <iosfwd>
 #include <memory>
 #include <span>
 #include <string>
@@ -125,6 +126,22 @@ class MapBuilder {
   const MapBuilderConfig& config() const;
   // Forgets the map (revision still increases, so consumers see the change).
   void clear();
+
+  // The whole state, for a restarted mapper to continue the same map: a text header
+  //   gust_mapping_state 1 / resolution R / stamp_ns T / revision N / vehicle x y z /
+  //   crop_center 0|1 x y z / octree_bytes B fnv1a64 H
+  // (one line each) then B bytes of OctoMap node data with the full log-odds
+  // (OcTree::writeData), H its FNV-1a 64 checksum. Counters are not saved. Returns "" or
+  // what failed (a stream error); never throws.
+  std::string save_state(std::ostream& out) const noexcept;
+  // Replaces the whole map (tree, revision, latest stamp, window centre) by a state
+  // save_state wrote. Refuses, returning why and leaving the map untouched, a state of
+  // another format version or resolution, a truncated or corrupt one (size or checksum
+  // mismatch) and anything else; "" on success. Counters are kept. Never throws.
+  std::string restore_state(std::istream& in) noexcept;
+  // Adds n to the revision: a restored map continues above the revisions its previous
+  // process may have published after the save.
+  void skip_revisions(uint64_t n);
 
  private:
   struct Impl;
