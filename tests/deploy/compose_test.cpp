@@ -202,12 +202,20 @@ TEST(ComposeFile, ServicesAreTheLaunchFilesProcesses) {
       EXPECT_EQ(out.substr(0, out.rfind('/') + 1), "/var/lib/gust/bags/");
       EXPECT_EQ(out.substr(out.rfind('/') + 1), launch_output.substr(launch_output.rfind('/') + 1));
     }
+    // The mapper's state file lives in the image's mapping-state volume (the launch file
+    // keeps it under build/): both or neither have one.
+    const std::string launch_state = option(p.args, "--state-file");
+    const std::string compose_state = option(s->command, "--state-file");
+    EXPECT_EQ(launch_state.empty(), compose_state.empty()) << "--state-file";
+    if (!compose_state.empty()) {
+      EXPECT_EQ(compose_state.rfind("/var/lib/gust/mapping/", 0), 0u) << compose_state;
+    }
     // The other launch args appear in order in the service's command (a gust_topic
     // command additionally names its DDS options before the subcommand).
     auto from = s->command.begin() + 1;
     for (const std::string& a : p.args) {
       const bool file_value = !a.empty() && (option(p.args, "--config") == a || option(p.args, "--scenario") == a ||
-                                             option(p.args, "-o") == a);
+                                             option(p.args, "-o") == a || option(p.args, "--state-file") == a);
       if (a == "--config" || a == "--scenario" || file_value) continue;
       const auto at = std::find(from, s->command.end(), a);
       EXPECT_TRUE(at != s->command.end()) << "launch arg '" << a << "' missing (or out of order) in the service";

@@ -1,0 +1,5 @@
+services:
+  mapping:
+    image: gust
+    restart: sometimes
+    ipc: [host]
