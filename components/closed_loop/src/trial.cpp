@@ -325,6 +325,15 @@ TrialResult run_trial_here(const TrialSpec& spec) {
     slots.push_back({"frontend", nullptr, [&](Bus& b) { frontend.emplace(b, frontend_cfg); }, [&] { frontend.reset(); }});
   slots.push_back({"corridor", nullptr, [&](Bus& b) { corridor.emplace(b, corridor_cfg); }, [&] { corridor.reset(); }});
   slots.push_back({"nmpc", nullptr, [&](Bus& b) { nmpc.emplace(b, nmpc_cfg); }, [&] { nmpc.reset(); }});
+  // Components go before their ComponentBus (a Bus outlives what is built on it), the last
+  // built first, also when the trial throws.
+  struct Teardown {
+    std::vector<ComponentSlot>& slots;
+    ~Teardown() {
+      for (auto it = slots.rbegin(); it != slots.rend(); ++it)
+        if (it->bus) it->stop();
+    }
+  } teardown{slots};
   for (ComponentSlot& slot : slots) slot.start(bus, spec.seed);
   const sim::SimComponent& sim = *sim_slot;
 
