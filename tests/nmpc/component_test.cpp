@@ -613,20 +613,27 @@ TEST(NmpcComponent, AForceOutsideTheEnvelopeIsRefusedAndNotFlownAgainst) {
   EXPECT_EQ(vec(st.disturbance_bound()), Eigen::Vector3d::Constant(1.5));
 }
 
+// A valid estimate with statistics (sigma 0.1 m/s^2 per axis).
+msg::ExternalForce estimate(TimeNs t, const Eigen::Vector3d& force, const Eigen::Vector3d& nominal,
+                            const Eigen::Vector3d& residual_bound) {
+  msg::ExternalForce f;
+  f.header(msgs::make_header(t, 0, "world"));
+  f.force(msgs::to_msg(force));
+  f.nominal_force(msgs::to_msg(nominal));
+  f.residual_bound(msgs::to_msg(residual_bound));
+  f.nominal_valid(true);
+  f.valid(true);
+  f.status(msg::ESTIMATE_OK);
+  f.sigma(msgs::to_msg(Eigen::Vector3d::Constant(0.1)));
+  return f;
+}
+
 TEST(NmpcComponent, TheReachableSetUsesThePublishedResidualBound) {
   const auto final_status = [](const Eigen::Vector3d& residual, std::array<double, 6>* q_end) {
     Loop loop(scenario("hover.yaml"));
     loop.bus.timer(50 * kNsPerMs, [&] {
-      msg::ExternalForce f;
-      f.header(msgs::make_header(loop.bus.now(), 0, "world"));
-      f.force(msgs::to_msg(Eigen::Vector3d(0.0, 0.7, 0.0)));
-      f.nominal_force(msgs::to_msg(Eigen::Vector3d(0.0, 0.2, 0.0)));  // inside the dead band
-      f.residual_bound(msgs::to_msg(residual));
-      f.nominal_valid(true);
-      f.valid(true);
-      f.status(msg::ESTIMATE_OK);
-      f.sigma(msgs::to_msg(Eigen::Vector3d::Constant(0.1)));
-      loop.force_pub.publish(f);
+      // The nominal is inside the dead band.
+      loop.force_pub.publish(estimate(loop.bus.now(), {0.0, 0.7, 0.0}, {0.0, 0.2, 0.0}, residual));
     });
     loop.bus.run_until(2 * kNsPerSec);
     *q_end = loop.predictions.samples.back().stages().back().safe_ellipsoid();
@@ -653,16 +660,8 @@ TEST(NmpcComponent, WhileForcesAreRefusedTheReachableSetUsesItsMaximumBound) {
   Loop loop(scenario("hover.yaml"));
   double force_y = 0.0;
   loop.bus.timer(50 * kNsPerMs, [&] {
-    msg::ExternalForce f;
-    f.header(msgs::make_header(loop.bus.now(), 0, "world"));
-    f.force(msgs::to_msg(Eigen::Vector3d(0.0, force_y, 0.0)));
-    f.nominal_force(f.force());
-    f.residual_bound(msgs::to_msg(Eigen::Vector3d::Constant(0.1)));
-    f.nominal_valid(true);
-    f.valid(true);
-    f.status(msg::ESTIMATE_OK);
-    f.sigma(msgs::to_msg(Eigen::Vector3d::Constant(0.1)));
-    loop.force_pub.publish(f);
+    const Eigen::Vector3d force(0.0, force_y, 0.0);
+    loop.force_pub.publish(estimate(loop.bus.now(), force, force, Eigen::Vector3d::Constant(0.1)));
   });
   loop.bus.run_until(1000 * kNsPerMs);
   ASSERT_FALSE(loop.statuses.samples.empty());

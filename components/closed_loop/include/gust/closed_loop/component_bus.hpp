@@ -42,8 +42,6 @@ class ComponentBus final : public Bus {
   void kill();
 
   const std::string& name() const { return state_->name; }
-  bool frozen() const { return state_->frozen; }
-  bool alive() const { return state_->alive; }
   uint64_t dropped() const { return state_->dropped; }  // deliveries lost to set_loss
 
  private:
