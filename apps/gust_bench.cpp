@@ -183,7 +183,7 @@ int main(int argc, char** argv) {
       std::ofstream out(trace_file);
       if (!out) throw gust::ConfigError("--trace: cannot write " + trace_file);
       out << "method,fx,fy,fz,seed,t,x,y,z,vx,vy,vz,ax_cmd,ay_cmd,az_cmd,fx_true,fy_true,fz_true,fx_est,fy_est,"
-             "fz_est,clearance\n";
+             "fz_est,clearance,yaw\n";
       for (const auto& c : cells)
         for (size_t k = 0; k < c.trials.size(); ++k)
           for (const auto& q : c.trials[k].trace) {
@@ -192,7 +192,7 @@ int main(int argc, char** argv) {
                 << q.t_s;
             for (const Eigen::Vector3d* v : {&q.position, &q.velocity, &q.a_cmd, &q.force_true, &q.force_est})
               out << ',' << v->x() << ',' << v->y() << ',' << v->z();
-            out << ',' << q.clearance_m << '\n';
+            out << ',' << q.clearance_m << ',' << q.yaw_rad << '\n';
           }
       std::fprintf(stderr, "trace: %s\n", trace_file.c_str());
     }
@@ -207,6 +207,7 @@ int main(int argc, char** argv) {
       int ok = 0;
       double time_sum = 0, cost_sum = 0, replans = 0;
       int collisions = 0, replans_max = 0, brakes = 0, unconstrained = 0, fallbacks = 0, nmpc_failures = 0, refused = 0;
+      int reduced_tube = 0, violated = 0;
       double clear = std::numeric_limits<double>::infinity(), path_error = 0;
       std::vector<double> ms;
       for (const auto& t : c.trials) {
@@ -225,6 +226,8 @@ int main(int argc, char** argv) {
         fallbacks += t.corridor_fallbacks;
         nmpc_failures += t.nmpc_failures;
         refused += t.refused_forces;
+        reduced_tube += t.reduced_tube_cycles;
+        violated += t.corridor_violation_cycles;
         ms.insert(ms.end(), t.nmpc_ms.begin(), t.nmpc_ms.end());
       }
       const double n = static_cast<double>(c.trials.size());
@@ -251,6 +254,8 @@ int main(int argc, char** argv) {
               ",\"unconstrained_cycles\":" + std::to_string(unconstrained) +
               ",\"nmpc_failed_cycles\":" + std::to_string(nmpc_failures) +
               ",\"refused_forces\":" + std::to_string(refused) +
+              ",\"reduced_tube_cycles\":" + std::to_string(reduced_tube) +
+              ",\"corridor_violation_cycles\":" + std::to_string(violated) +
               ",\"nmpc_ms_median\":" + num(median(ms), 3) + "}";
     }
 #ifdef GUST_HAVE_VIZ

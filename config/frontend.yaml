@@ -11,6 +11,8 @@ hold_duration_s: 2.0          # s, at rest at the end of the HOLD path
 use_force_estimate: true      # false: plan with zero force (the force-unaware baseline)
 force_envelope: 9.81          # m/s^2 per axis: larger external_force estimates are faults (2 g thrust - g)
 corridor_inflation_radius: 0.12 # m, = corridor.yaml polytope.inflation_radius (clearance rule)
+tube_stage: 0                 # nmpc_prediction stage whose safe ellipsoid the search prefers to fit (0: off; 10 = 0.5 s)
+tube_max_radius: 0.8          # m, the largest tube clearance asked for (else the check radius)
 geofence:                     # m, world: goals outside are refused, paths never leave it
   min: [-10000.0, -10000.0, -10000.0]   # effectively unbounded, but finite
   max: [10000.0, 10000.0, 10000.0]

@@ -5,12 +5,12 @@ model:
   ts: 0.05                # s, stage length
 weights:
   position: 7.0
-  yaw: 1.0
+  yaw: 20.0              # the camera looks along the heading (nmpc_config.hpp)
   velocity: 0.0
   input: 1.0              # or [roll_rate, pitch_rate, yaw_rate, thrust - hover]
   rate: 80.0              # on u_k - u_{k-1}
   terminal_position: 12.0
-  terminal_yaw: 1.0
+  terminal_yaw: 20.0
   terminal_velocity: 20.0 # only when the path end is inside the horizon
 near_goal:                # replaces `weights` when the path end is inside the horizon
   position: 12.0
@@ -36,6 +36,7 @@ frs:
   lqr_state_weight: [20, 20, 20, 4, 4, 4, 1, 1, 1]
   lqr_input_weight: [1, 1, 1, 0.2]
   terminal_iterations: 10
+  scale_to_corridor: true # a safe ellipsoid too big for its polytope keeps the body margin + what fits of the FRS
 solver:
   qp_max_iterations: 40
   qp_tolerance: 1.0e-6

@@ -7,6 +7,8 @@
 // and coarse sub-steps, some paths are refused.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cstdio>
 #include <random>
 #include <string>
@@ -159,6 +161,25 @@ TEST(ClearanceRule, RequiredRadiusFollowsTheAnalysis) {
   coarse.collision_substeps = 2;
   coarse.tau = 1.0;
   EXPECT_GT(search_check_radius(coarse, 0.3, 0.1, 2.0, 0.05), 0.6);
+}
+
+TEST(ClearanceRule, TubeRadiusFitsTheSafeEllipsoidsLargestAxis) {
+  const SearchOptions o;
+  // An ellipsoid of semi-axes 0.5 / 0.3 / 0.2 m, rotated: the largest axis counts.
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d q = rot * Eigen::Vector3d(0.25, 0.09, 0.04).asDiagonal() * rot.transpose();
+  const double need = search_check_radius(o, 0.12 + 0.5, 0.1, 9.81, 0.05);
+  const double r = tube_check_radius(q, 0.3, 0.8, o, 0.12, 0.1, 9.81, 0.05);
+  EXPECT_GE(r, need - 1e-12);
+  EXPECT_LT(r, need + 0.05);
+  EXPECT_NEAR(std::remainder(r, 0.05), 0.0, 1e-9);
+  // Capped, never below the check radius, and 0 for a shape that is not one.
+  EXPECT_DOUBLE_EQ(tube_check_radius(4.0 * q, 0.3, 0.8, o, 0.12, 0.1, 9.81, 0.05), 0.8);
+  EXPECT_DOUBLE_EQ(tube_check_radius(Eigen::Matrix3d::Identity() * 1e-4, 0.3, 0.8, o, 0.12, 0.1, 9.81, 0.05), 0.3);
+  Eigen::Matrix3d bad = q;
+  bad(0, 0) = std::nan("");
+  EXPECT_EQ(tube_check_radius(bad, 0.3, 0.8, o, 0.12, 0.1, 9.81, 0.05), 0.0);
+  EXPECT_EQ(tube_check_radius(-q, 0.3, 0.8, o, 0.12, 0.1, 9.81, 0.05), 0.0);
 }
 
 TEST(ClearanceRule, EveryFrontEndPathGetsACorridorOnRandomMaps) {

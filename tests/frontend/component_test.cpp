@@ -552,6 +552,71 @@ TEST_F(FrontendOnBus, ShippedOptionsKeepTheConfiguredCheckRadius) {
   EXPECT_DOUBLE_EQ(fe->check_radius(), 0.3);
 }
 
+// Tube clearance (frontend_component.hpp): with the NMPC's safe ellipsoids grown to 0.5 m
+// (turbulence), the replanned path keeps the corridor radius + 0.5 m from the tree, so
+// the ellipsoid fits the corridor when centred on it; a tube no path fits falls back to
+// the check radius instead of failing.
+msg::NmpcPrediction tube_prediction(TimeNs t0, const Eigen::Vector3d& p, double safe_radius) {
+  msg::NmpcPrediction pred = straight_prediction(t0, p, Eigen::Vector3d::Zero());
+  for (auto& s : pred.stages()) s.safe_ellipsoid({safe_radius * safe_radius, 0, 0, safe_radius * safe_radius, 0,
+                                                  safe_radius * safe_radius});
+  return pred;
+}
+
+class TubeFrontendOnBus : public FrontendOnBus {
+ protected:
+  void SetUp() override {
+    FrontendComponentConfig c;
+    c.tube_stage = 10;
+    start(c);
+  }
+};
+
+TEST_F(TubeFrontendOnBus, TurbulentTubeKeepsThePathWiderOfTheTree) {
+  to_execute();
+  EXPECT_EQ(fe->tube_radius(), 0.0);  // no prediction yet
+  const double first = clearance(paths.back(), kTree);
+  prediction_pub.publish(tube_prediction(bus.now(), kStart, 0.5));
+  run(0.01);
+  const double tube = fe->tube_radius();
+  // corridor radius + semi-axis, less the half voxel the cube distance gives (clearance.hpp)
+  EXPECT_GE(tube, 0.12 + 0.5 - 0.05);
+  EXPECT_LT(first, tube - 0.06) << "the first path passes closer than the tube asks";
+  EXPECT_LE(tube, fe->config().tube_max_radius);
+  EXPECT_NEAR(std::remainder(tube, 0.05), 0.0, 1e-9);
+  send_nmpc_status(1, true, "prediction 1.2 m from the reference at stage 20");
+  run(0.06);
+  ASSERT_EQ(paths.size(), 2u);
+  EXPECT_EQ(fe->counters().tube_searches, 1u);
+  EXPECT_EQ(fe->counters().tube_fallbacks, 0u);
+  EXPECT_GT(clearance(paths.back(), kTree), tube - 0.06);
+  EXPECT_LT((pos(paths.back().samples().back()) - kGoal).norm(), 0.02);
+}
+
+class TallTubeFrontendOnBus : public FrontendOnBus {
+ protected:
+  void SetUp() override {
+    FrontendComponentConfig c;
+    c.tube_stage = 10;
+    c.tube_max_radius = 1.5;  // above the start's 1 m height over the ground
+    start(c);
+  }
+};
+
+TEST_F(TallTubeFrontendOnBus, ATubeNoPathFitsFallsBackToTheCheckRadius) {
+  to_execute();
+  prediction_pub.publish(tube_prediction(bus.now(), kStart, 1.2));
+  run(0.01);
+  EXPECT_GT(fe->tube_radius(), 1.0);
+  send_nmpc_status(1, true, "prediction 1.2 m from the reference at stage 20");
+  run(0.06);
+  ASSERT_EQ(paths.size(), 2u);
+  EXPECT_EQ(statuses.back().state(), msg::PLANNER_EXECUTE);
+  EXPECT_EQ(fe->counters().tube_searches, 1u);
+  EXPECT_EQ(fe->counters().tube_fallbacks, 1u);
+  EXPECT_GT(clearance(paths.back(), kTree), 0.3 - 0.06);
+}
+
 class CoarseFrontendOnBus : public FrontendOnBus {
  protected:
   void SetUp() override {
@@ -590,6 +655,8 @@ TEST(FrontendComponentConfig, ShippedFileLoadsStrictlyWithTheDefaults) {
   EXPECT_EQ(c.geofence.max, d.geofence.max);
   EXPECT_DOUBLE_EQ(c.frontend.replan.min_force_replan_interval_s, d.frontend.replan.min_force_replan_interval_s);
   EXPECT_DOUBLE_EQ(c.frontend.replan.stall_replan_s, d.frontend.replan.stall_replan_s);
+  EXPECT_EQ(c.tube_stage, d.tube_stage);
+  EXPECT_DOUBLE_EQ(c.tube_max_radius, d.tube_max_radius);
   // One clearance rule: the frontend's idea of the corridor radius is the corridor's.
   const ConfigNode corridor = ConfigNode::load_file(GUST_SOURCE_DIR "/config/corridor.yaml");
   EXPECT_DOUBLE_EQ(corridor.child("polytope").get<double>("inflation_radius", -1.0), c.corridor_inflation_radius);
@@ -613,6 +680,8 @@ TEST(FrontendComponentConfig, BadValuesNameTheKey) {
   EXPECT_NE(error("force_envelope: 0\n").find("key 'force_envelope'"), std::string::npos);
   EXPECT_NE(error("geofence:\n  min: [0, 0, 0]\n  max: [1, -1, 1]\n").find("geofence.max"), std::string::npos);
   EXPECT_NE(error("replan:\n  stall_replan_s: 0\n").find("replan.stall_replan_s"), std::string::npos);
+  EXPECT_NE(error("tube_stage: -1\n").find("key 'tube_stage'"), std::string::npos);
+  EXPECT_NE(error("tube_max_radius: 9\n").find("key 'tube_max_radius'"), std::string::npos);
   FrontendComponentConfig c;
   c.hold_duration_s = 0.0;
   EXPECT_EQ(c.validate(), "hold_duration_s = 0: must be in [0.1, 60] s");

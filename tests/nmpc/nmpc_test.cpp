@@ -1,9 +1,11 @@
 // NmpcSolver: configuration, closed loop on the model with an unmodelled force, bad input.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "gust/core/config.hpp"
+#include "gust/core/math.hpp"
 #include "gust/nmpc/nmpc_component_config.hpp"
 #include "gust/nmpc/nmpc_solver.hpp"
 
@@ -182,6 +184,124 @@ TEST(NmpcSolver, ClosedLoopWithUnmodelledForceKeepsConstraintsAndConverges) {
     hi = std::max(hi, errors[i]);
   }
   EXPECT_LT(hi - lo, 0.02);
+}
+
+// The depth camera looks along the heading (87 deg field of view, +-43.5 deg): the yaw
+// must follow the reference's direction of motion, or the vehicle flies into space it has
+// not seen. A path that turns 90 deg at 1.5 m/s (a replan around an obstacle): how long
+// the flight direction stays outside the camera's view after the turn.
+struct TurnResult {
+  double blind_s = 0.0;       // s after the turn with the velocity outside +-43.5 deg of the heading
+  double settle_s = 0.0;      // s after the turn until |yaw - yaw_ref| < 10 deg for good
+};
+TurnResult fly_a_turn(const NmpcConfig& config) {
+  NmpcSolver solver(config);
+  const double speed = 1.5, t_turn = 2.0, t_end = 5.0, ts = config.model.ts;
+  const Eigen::Vector3d corner(speed * t_turn, 0, 1);
+  auto ref_at = [&](double t, ReferenceStage* r) {
+    const bool after = t >= t_turn;
+    r->velocity = after ? Eigen::Vector3d(0, speed, 0) : Eigen::Vector3d(speed, 0, 0);
+    r->position = after ? corner + Eigen::Vector3d(0, speed * (t - t_turn), 0) : Eigen::Vector3d(speed * t, 0, 1);
+    r->yaw = after ? M_PI / 2 : 0.0;
+  };
+  const StagePolytope corridor = box(Eigen::Vector3d(2, 2, 1), Eigen::Vector3d(8, 8, 2));
+  State x = State::Zero();
+  x.segment<3>(kPos) << 0, 0, 1;
+  x.segment<3>(kVel) << speed, 0, 0;
+  Input applied = Input::Zero();
+  applied[kThrust] = 9.81;
+  ModelParams fine = config.model;
+  fine.ts = ts / 10;
+  TurnResult out;
+  double last_unsettled = t_turn;
+  for (int cyc = 0; cyc * ts < t_end; ++cyc) {
+    const double t = cyc * ts;
+    NmpcProblem p;
+    p.x0 = x;
+    p.last_input = applied;
+    for (int k = 0; k <= kN; ++k) {
+      ref_at(t + k * ts, &p.reference[k]);
+      p.corridor[k] = corridor;
+    }
+    NmpcPrediction pred;
+    const NmpcSummary s = solver.solve_rti(p, &pred);
+    EXPECT_TRUE(s.usable) << "t " << t << ": " << s.message;
+    applied = pred.u[0];
+    for (int i = 0; i < 10; ++i) x = rk4_step(fine, x, applied, Eigen::Vector3d::Zero());
+    if (t < t_turn) continue;
+    const Eigen::Vector2d v = x.segment<2>(kVel);
+    const double off = std::abs(wrap_angle(std::atan2(v.y(), v.x()) - x[kYaw]));
+    if (v.norm() > 0.3 && off > 43.5 * M_PI / 180) out.blind_s += ts;
+    if (std::abs(wrap_angle(x[kYaw] - M_PI / 2)) > 10 * M_PI / 180) last_unsettled = t + ts;
+  }
+  out.settle_s = last_unsettled - t_turn;
+  return out;
+}
+
+TEST(NmpcSolver, HeadingFollowsATurnSoTheCameraSeesWhereTheVehicleFlies) {
+  const TurnResult shipped = fly_a_turn(NmpcConfig{});
+  std::printf("shipped weights: %.2f s flown outside the camera's view, heading settled in %.2f s\n",
+              shipped.blind_s, shipped.settle_s);
+  EXPECT_LE(shipped.blind_s, 0.3);
+  EXPECT_LE(shipped.settle_s, 1.2);
+  // The weight matters: at the old yaw weight (1) the vehicle flies blind for longer.
+  NmpcConfig weak;
+  weak.weights.yaw = weak.weights.terminal_yaw = 1.0;
+  weak.near_goal.yaw = weak.near_goal.terminal_yaw = 1.0;
+  const TurnResult old = fly_a_turn(weak);
+  std::printf("yaw weight 1: %.2f s blind, settled in %.2f s\n", old.blind_s, old.settle_s);
+  EXPECT_GT(old.blind_s, shipped.blind_s);
+}
+
+// A channel narrower than the safe ellipsoid (body + reachable set at a 1.5 m/s^2 bound)
+// with the path near one wall: tightened on both walls at once the constraint is violated
+// on opposite faces whatever the position, the slacks sum to a constant and the tracking
+// cost alone places the vehicle; keeping the body margin and the share of the reachable
+// set that fits holds it inside (frs.scale_to_corridor).
+double worst_wall_overlap(bool scale, double* min_share) {
+  NmpcConfig config;
+  config.scale_tube_to_corridor = scale;
+  NmpcSolver solver(config);
+  const StagePolytope channel = box(Eigen::Vector3d(5, 0, 1), Eigen::Vector3d(8, 0.35, 0.8));
+  State x = State::Zero();
+  x.segment<3>(kPos) << 0, 0, 1;
+  Input applied = Input::Zero();
+  ModelParams fine = config.model;
+  fine.ts = config.model.ts / 10;
+  double worst = -1.0;
+  *min_share = 1.0;
+  for (int cyc = 0; cyc < 80; ++cyc) {
+    NmpcProblem p;
+    p.x0 = x;
+    p.last_input = applied;
+    p.disturbance_bound = Eigen::Vector3d::Constant(1.5);
+    for (int k = 0; k <= kN; ++k) {
+      const double t = (cyc + k) * config.model.ts;
+      p.reference[k].position << std::min(t, 4.0), 0.3, 1.0;  // 0.05 m from the wall
+      p.reference[k].velocity << (t < 4.0 ? 1.0 : 0.0), 0, 0;
+      p.corridor[k] = channel;
+    }
+    NmpcPrediction pred;
+    const NmpcSummary s = solver.solve_rti(p, &pred);
+    EXPECT_EQ(s.termination, NmpcTermination::kRtiStep) << s.message;
+    *min_share = std::min(*min_share, s.min_tube_share);
+    applied = pred.u[0];
+    for (int i = 0; i < 10; ++i) x = rk4_step(fine, x, applied, Eigen::Vector3d(0, 0.5, 0));
+    if (cyc >= 20) worst = std::max(worst, std::abs(x[kPos + 1]) + config.frs.body_radius - 0.35);
+  }
+  return worst;
+}
+
+TEST(NmpcSolver, ASafeEllipsoidWiderThanTheCorridorStillHoldsTheBodyInside) {
+  double share = 1.0, unscaled_share = 1.0;
+  const double scaled = worst_wall_overlap(true, &share);
+  const double unscaled = worst_wall_overlap(false, &unscaled_share);
+  std::printf("body beyond the wall: %.3f m keeping the share that fits (min share %.2f), %.3f m with the "
+              "whole reachable set\n", scaled, share, unscaled);
+  EXPECT_LT(share, 0.5);               // the reachable set does not fit: cut
+  EXPECT_EQ(unscaled_share, 1.0);      // off: never cut
+  EXPECT_LE(scaled, 0.01);             // the body stays inside (within the 1 cm margin)
+  EXPECT_GT(unscaled, 0.03);           // the old constraint let the path pull it out
 }
 
 TEST(NmpcSolver, ConvergedSqpReachesKktTolerance) {

@@ -409,6 +409,10 @@ TrialResult run_trial_here(const TrialSpec& spec) {
       *totals[i] = static_cast<int>(counters[i].base + counters[i].last);
     }
     if (s.health() == msg::NMPC_FAILED && s.path_id() != 0) ++r.nmpc_failures;
+    if (s.path_id() != 0 && s.health() != msg::NMPC_FAILED) {
+      if (s.min_tube_share() < 1.0) ++r.reduced_tube_cycles;
+      if (s.reason().rfind("corridor violation", 0) == 0) ++r.corridor_violation_cycles;
+    }
     // A FAILED cycle did not solve (no odometry yet, e.g. before the estimator settles).
     if (s.path_id() != 0 && s.constraint_source() == msg::CONSTRAINT_NONE && !s.braking() &&
         s.health() != msg::NMPC_FAILED)
@@ -446,6 +450,10 @@ TrialResult run_trial_here(const TrialSpec& spec) {
     ts.force_true = msgs::to_eigen(g.external_force());
     ts.force_est = force_est;
     ts.clearance_m = g.clearance();
+    {
+      const auto& o = g.orientation();
+      ts.yaw_rad = std::atan2(2.0 * (o.w() * o.z() + o.x() * o.y()), 1.0 - 2.0 * (o.y() * o.y() + o.z() * o.z()));
+    }
     r.trace.push_back(ts);
   });
   FaultInjector injector(bus, spec.fault, &slots, spec.seed);

@@ -1,5 +1,6 @@
 #include "gust/frontend/clearance.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -32,6 +33,19 @@ double search_check_radius(const SearchOptions& o, double corridor_radius, doubl
   return std::max(o.inflation_radius,
                   required_check_radius(corridor_radius, voxel, search_step_bound(o),
                                         search_sag_bound(o, force_bound, reference_dt)));
+}
+
+double tube_check_radius(const Eigen::Matrix3d& safe, double base_radius, double max_radius,
+                         const SearchOptions& o, double corridor_radius, double voxel, double force_bound,
+                         double reference_dt) {
+  if (!safe.allFinite()) return 0.0;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (safe + safe.transpose()),
+                                                           Eigen::EigenvaluesOnly);
+  if (eig.info() != Eigen::Success || eig.eigenvalues().minCoeff() < -1e-9) return 0.0;
+  const double semi_axis = std::sqrt(std::max(0.0, eig.eigenvalues().maxCoeff()));
+  const double need = search_check_radius(o, corridor_radius + semi_axis, voxel, force_bound, reference_dt);
+  const double rounded = std::ceil(need / 0.05 - 1e-9) * 0.05;
+  return std::max(base_radius, std::min(max_radius, rounded));
 }
 
 int first_blocked_piece(const std::vector<Eigen::Vector3d>& points, const CollisionChecker& checker,

@@ -76,6 +76,9 @@ std::string FrontendComponentConfig::validate() const {
   if (!in(corridor_inflation_radius, 0.0, 5.0))
     return "corridor_inflation_radius = " + num(corridor_inflation_radius) + ": must be in [0, 5] m";
   if (std::string bad = geofence.validate(); !bad.empty()) return bad;
+  if (tube_stage < 0 || tube_stage > 100) return "tube_stage = " + std::to_string(tube_stage) + ": must be in [0, 100]";
+  if (!in(tube_max_radius, 0.0, 5.0))
+    return "tube_max_radius = " + num(tube_max_radius) + ": must be in [0, 5] m";
   return "";
 }
 
@@ -99,6 +102,8 @@ FrontendComponentConfig FrontendComponentConfig::load(const ConfigNode& root) {
   c.corridor_inflation_radius =
       root.get<double>("corridor_inflation_radius", c.corridor_inflation_radius, in_range(0.0, 5.0));
   c.geofence = Geofence::load(root.child("geofence"));
+  c.tube_stage = root.get<int>("tube_stage", c.tube_stage, in_range(0, 100));
+  c.tube_max_radius = root.get<double>("tube_max_radius", c.tube_max_radius, in_range(0.0, 5.0));
   return c;
 }
 
@@ -269,6 +274,9 @@ void FrontendComponent::on_map(const msg::OccupancyMap& m) {
     auto new_checker = std::make_unique<InflatedViewChecker>(*new_view, radius);
     auto new_fenced = std::make_unique<FencedChecker>(*new_checker, config_.geofence);
     // Checkers first: the old checkers point into the old view.
+    tube_fenced_.reset();
+    tube_checker_.reset();
+    tube_checker_stale_ = true;
     fenced_ = std::move(new_fenced);
     checker_ = std::move(new_checker);
     view_ = std::move(new_view);
@@ -307,6 +315,18 @@ void FrontendComponent::on_prediction(const msg::NmpcPrediction& m) {
     return;
   }
   prediction_ = m;
+}
+
+double FrontendComponent::tube_radius() const {
+  const int k = config_.tube_stage;
+  if (k <= 0 || !prediction_ || !view_ || static_cast<size_t>(k) >= prediction_->stages().size()) return 0.0;
+  const auto& q = prediction_->stages()[static_cast<size_t>(k)].safe_ellipsoid();
+  Eigen::Matrix3d safe;
+  safe << q[0], q[1], q[2], q[1], q[3], q[4], q[2], q[4], q[5];
+  const double r = tube_check_radius(safe, check_radius(), config_.tube_max_radius, config_.frontend.search,
+                                     config_.corridor_inflation_radius, view_->resolution(), config_.force_envelope,
+                                     config_.frontend.reference_dt);
+  return r > check_radius() + 1e-9 ? r : 0.0;
 }
 
 bool FrontendComponent::predict(TimeNs now, VehicleState* state, Eigen::Vector3d* end) const {
@@ -407,7 +427,31 @@ void FrontendComponent::run_search(const PlanRequest& request, TimeNs now) {
   problem.start_yaw = request.replan && !path_.points.empty() ? yaw_at(path_, now) : odometry_yaw_;
   const CollisionChecker& checker = fenced_ ? static_cast<const CollisionChecker&>(*fenced_)
                                             : static_cast<const CollisionChecker&>(fenced_empty_world_);
-  last_summary_ = astar_.search(problem, checker, &result_);
+  // The tube clearance first (file comment), then the check radius.
+  bool searched = false;
+  if (const double tube = tube_radius(); tube > 0.0 && view_) {
+    if (!tube_astar_ || tube_astar_->options().inflation_radius != tube) {
+      SearchOptions o = astar_.options();
+      o.inflation_radius = tube;
+      tube_astar_ = std::make_unique<KinodynamicAstar>(o);
+      tube_checker_stale_ = true;
+    }
+    if (tube_checker_stale_) {
+      tube_fenced_.reset();
+      tube_checker_ = std::make_unique<InflatedViewChecker>(*view_, tube);
+      tube_fenced_ = std::make_unique<FencedChecker>(*tube_checker_, config_.geofence);
+      tube_checker_stale_ = false;
+    }
+    ++counters_.tube_searches;
+    last_summary_ = tube_astar_->search(problem, *tube_fenced_, &result_);
+    searched = last_summary_.usable;
+    if (!searched) {
+      ++counters_.tube_fallbacks;
+      spdlog::debug("frontend: no path at the tube clearance {:.2f} m ({}): searching at {:.3f} m", tube,
+                    last_summary_.brief(), check_radius());
+    }
+  }
+  if (!searched) last_summary_ = astar_.search(problem, checker, &result_);
   map_unchecked_ = false;  // the new path is planned on the newest map
   ++counters_.searches;
   if (!last_summary_.usable) {

@@ -138,7 +138,8 @@ void FrsPropagator::compute(const std::array<State, kN + 1>& x, const std::array
   for (int k = 0; k <= kN; ++k) {
     out->external[k] = out->error_set[k].topLeftCorner<3, 3>();
     const Mat3 r = euler_to_rotation(x[k].segment<3>(kRoll));
-    out->safe[k] = minkowski_sum(r * body.asDiagonal() * r.transpose(), out->external[k]);
+    out->body[k] = r * body.asDiagonal() * r.transpose();
+    out->safe[k] = minkowski_sum(out->body[k], out->external[k]);
   }
 }
 

@@ -476,6 +476,7 @@ void NmpcComponent::on_cycle() {
   last_solve_ = now;
   solved_before_ = true;
   ++counters_.solves;
+  if (summary_.reduced_tube_stages > 0) ++counters_.reduced_tube_cycles;
   const bool failed = summary_.termination != NmpcTermination::kRtiStep;
   if (summary_.termination != NmpcTermination::kInvalidInput) {
     // A failed QP leaves the shifted previous solution: still the best plan there is.
@@ -589,6 +590,8 @@ void NmpcComponent::publish_status(TimeNs t0, msg::NmpcHealth health, const std:
   m.brake_events(static_cast<uint32_t>(counters_.brake_events));
   m.rejected_corridors(static_cast<uint32_t>(counters_.rejected_corridors));
   m.refused_forces(static_cast<uint32_t>(counters_.rejected_forces));
+  m.min_tube_share(summary_.min_tube_share);
+  m.reduced_tube_cycles(static_cast<uint32_t>(counters_.reduced_tube_cycles));
   status_pub_.publish(m);
 }
 

@@ -156,6 +156,7 @@ NmpcConfig NmpcConfig::load(const ConfigNode& node) {
   c.frs.lqr_state_weight = read_vector<kNx>(frs, "lqr_state_weight", c.frs.lqr_state_weight);
   c.frs.lqr_input_weight = read_vector<kNu>(frs, "lqr_input_weight", c.frs.lqr_input_weight);
   c.frs.terminal_iterations = frs.get<int>("terminal_iterations", c.frs.terminal_iterations);
+  c.scale_tube_to_corridor = frs.get<bool>("scale_to_corridor", c.scale_tube_to_corridor);
   const ConfigNode solver = node.child("solver");
   c.qp.max_iterations = solver.get<int>("qp_max_iterations", c.qp.max_iterations);
   const double qtol = solver.get<double>("qp_tolerance", c.qp.tol_stationarity);

@@ -37,6 +37,7 @@ struct NmpcSolver::Work {
   std::array<State, kN> f;  // RK4 image of (x_k, u_k)
   SafeEllipsoids ell;
   std::array<VecC, kN + 1> tight_b;
+  std::array<double, kN + 1> tube_share;  // of the reachable-set margin kept per stage (tighten)
   std::array<double, kN + 1> yaw_ref;
   Input u_hover;
   Input u_before;  // u_{-1}
@@ -47,6 +48,7 @@ struct NmpcSolver::Work {
 
 NmpcSolver::NmpcSolver(const NmpcConfig& config)
     : config_(config), frs_(config.frs, config.model), qp_solver_(config.qp), w_(new Work) {
+  w_->tube_share.fill(1.0);
   if (const auto bad = config.validate())
     throw std::invalid_argument("NmpcConfig: key '" + bad->key + "': " + bad->message);
 }
@@ -123,11 +125,33 @@ void NmpcSolver::tighten(const NmpcProblem& p) {
   for (int k = 0; k <= kN; ++k) {
     const StagePolytope& c = p.corridor[k];
     w.tight_b[k].setZero();
+    w.tube_share[k] = 1.0;
+    VecC body_m = VecC::Zero(), tube_m = VecC::Zero();
     for (int i = 0; i < c.count; ++i) {
       const Eigen::Vector3d& a = c.halfspaces[i].normal;
-      const double margin = std::sqrt(std::max(0.0, a.dot(w.ell.safe[k] * a)));
-      w.tight_b[k][i] = c.halfspaces[i].offset - margin;
+      body_m[i] = std::sqrt(std::max(0.0, a.dot(w.ell.body[k] * a)));
+      tube_m[i] = std::max(0.0, std::sqrt(std::max(0.0, a.dot(w.ell.safe[k] * a))) - body_m[i]);
     }
+    // The share of the reachable-set margin the polytope has room for (tube_margin_share in
+    // nmpc_solver.hpp): the best of two interior candidates, the stage's reference and its
+    // warm-start position.
+    if (config_.scale_tube_to_corridor && c.count > 0) {
+      double best = 0.0;
+      for (const Eigen::Vector3d& q : {p.reference[k].position, Eigen::Vector3d(w.x[k].segment<3>(kPos))}) {
+        double share = 1.0;
+        for (int i = 0; i < c.count && share > 0.0; ++i) {
+          const double room = c.halfspaces[i].offset - c.halfspaces[i].normal.dot(q) - body_m[i] - kTubeShareMargin;
+          if (room < 0.0)
+            share = 0.0;
+          else if (tube_m[i] > room)
+            share = room / tube_m[i];
+        }
+        best = std::max(best, share);
+      }
+      w.tube_share[k] = best;
+    }
+    for (int i = 0; i < c.count; ++i)
+      w.tight_b[k][i] = c.halfspaces[i].offset - body_m[i] - w.tube_share[k] * tube_m[i];
   }
 }
 
@@ -260,6 +284,13 @@ void NmpcSolver::finish(const NmpcProblem& p, NmpcSummary* s, NmpcPrediction* ou
   Work& w = *w_;
   s->max_violation = 0;
   s->max_state_violation = 0;
+  s->min_tube_share = 1.0;
+  s->reduced_tube_stages = 0;
+  for (int k = 1; k <= kN; ++k)
+    if (w.tube_share[k] < 1.0) {
+      s->min_tube_share = std::min(s->min_tube_share, w.tube_share[k]);
+      ++s->reduced_tube_stages;
+    }
   s->defect = 0;
   for (int k = 0; k < kN; ++k)
     s->defect = std::max(s->defect, (w.f[k] - w.x[k + 1]).lpNorm<Eigen::Infinity>());

@@ -77,6 +77,7 @@ struct TraceSample {
   Eigen::Vector3d force_true{0, 0, 0};   // m/s^2, world, mass-normalised
   Eigen::Vector3d force_est{0, 0, 0};    // m/s^2, world, the latest external_force (0 before)
   double clearance_m = 0.0;              // body ellipsoid to the nearest obstacle
+  double yaw_rad = 0.0;                  // true heading (the depth camera looks along it)
 };
 
 struct TrialResult {
@@ -96,6 +97,11 @@ struct TrialResult {
   int unconstrained_cycles = 0;
   int rejected_corridors = 0;
   int refused_forces = 0;
+  // nmpc_status cycles whose solve kept less than the full reachable-set margin on some
+  // stage (min_tube_share < 1: the polytope too narrow for the safe ellipsoid), and those
+  // whose worst corridor violation exceeded the solver's usable_violation (not usable).
+  int reduced_tube_cycles = 0;
+  int corridor_violation_cycles = 0;
   int nmpc_failures = 0;
   int64_t lost_deliveries = 0;     // a loss fault's dropped deliveries (components alive at the end)
   std::vector<double> nmpc_ms;     // nmpc_status.cycle_ms of every solve

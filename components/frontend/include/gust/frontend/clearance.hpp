@@ -61,6 +61,15 @@ double search_sag_bound(const SearchOptions& o, double force_bound, double refer
 double search_check_radius(const SearchOptions& o, double corridor_radius, double voxel,
                            double force_bound, double reference_dt);
 
+// The radius the search prefers so that the NMPC's safe ellipsoid `safe` (m^2, body (+)
+// reachable set of one stage, nmpc_prediction) fits the corridor when centred on the path:
+// search_check_radius with corridor_radius + the ellipsoid's largest semi-axis, rounded
+// up to 5 cm (fewer checker rebuilds), at most max_radius. 0 when `safe` is not a finite
+// positive semi-definite shape; never below base_radius otherwise.
+double tube_check_radius(const Eigen::Matrix3d& safe, double base_radius, double max_radius,
+                         const SearchOptions& o, double corridor_radius, double voxel, double force_bound,
+                         double reference_dt);
+
 // First index k >= from such that the polyline piece [points[k], points[k+1]] (or the
 // single point when it is the last) is not free at `radius` when checked at points at most
 // `spacing` apart along it (both ends included); -1 when all are free. spacing <= 0 checks

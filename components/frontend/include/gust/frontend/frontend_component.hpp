@@ -36,7 +36,9 @@
 //   nmpc_status (msg::NmpcStatus, command): replan_request and consecutive_failures,
 //     taken only when the status is about the latest published path (path_id), so a
 //     request about a superseded path does not trigger again.
-//   nmpc_prediction (msg::NmpcPrediction, sensor): the predicted state at the tick time
+//   nmpc_prediction (msg::NmpcPrediction, sensor): stage `tube_stage`'s safe ellipsoid
+//     (body (+) reachable set of the force residual) sets the tube clearance the search
+//     prefers (below). The predicted state at the tick time
 //     (linear interpolation between stages; acceleration = the stage's velocity slope)
 //     is the start of REPLAN searches; the last stage is the "predicted end" for goal
 //     reached; |reference(now) - prediction(now)| is the tracking error. Without a
@@ -51,6 +53,15 @@
 //   planner_status (msg::PlannerStatus, latched): on every transition, with the state,
 //     previous state, "reason: message", goal_id, path_id (latest published), replans and
 //     the last search time.
+// Tube clearance (issue 16): in turbulence the NMPC's safe ellipsoids grow to where a
+//   path through a gap that only fits the body cannot be flown (the late stages stop
+//   before the gap, the prediction falls behind, the NMPC asks for replans of the same
+//   gap). So each search first runs at tube_check_radius() of the latest prediction's
+//   stage `tube_stage` (capped at `tube_max_radius`, on its own InflatedViewChecker of the
+//   current map); when that finds no path (a start or goal that close to an obstacle, a
+//   forest with no wider gap) it searches at the check radius as before. The map check of
+//   the current path stays at the check radius: the tube is a preference, the check radius
+//   the rule. `tube_stage` 0 (the default) turns it off.
 // Rates: one tick every 1 / `tick_rate_hz` (20 Hz default) runs the state machine; a
 //   search it asks for runs inline in that tick. The path is checked against a new map at
 //   most replan.map_check_rate_hz, from the sample at now on: every
@@ -110,6 +121,13 @@ struct FrontendComponentConfig {
   double corridor_inflation_radius = 0.12;
   // Section `geofence` (geofence.hpp): default +-1e4 m on every axis.
   Geofence geofence;
+  // Tube clearance (file comment): the nmpc_prediction stage whose safe ellipsoid the
+  // search prefers to fit, in [0, 100] (0: off; 10 = 0.5 s at the NMPC's 50 ms stages),
+  // and the largest radius it asks for, m, in [0, 5]. `tube_stage`, `tube_max_radius`.
+  // Off by default: in the turbulent forest it did not cut the NMPC's replan requests
+  // enough to pay for the detours (docs/results.md, Table III notes).
+  int tube_stage = 0;
+  double tube_max_radius = 0.8;
 
   // Empty when valid, else "field = value: must be rule" (frontend.validate() included).
   std::string validate() const;
@@ -137,6 +155,8 @@ struct FrontendCounters {
   uint64_t failed_searches = 0;
   uint64_t paths = 0;                 // reference_path messages published (incl. HOLD paths)
   uint64_t map_hits = 0;              // new maps that blocked the path ahead
+  uint64_t tube_searches = 0;         // searches at the tube clearance
+  uint64_t tube_fallbacks = 0;        // ... that found no path, so the check radius was used
 };
 
 class FrontendComponent {
@@ -155,6 +175,8 @@ class FrontendComponent {
   const FrontendComponentConfig& config() const { return config_; }
   // m, the radius the search and the map check use on the current map (clearance.hpp).
   double check_radius() const { return astar_.options().inflation_radius; }
+  // m, the tube clearance the next search prefers (0: none, or not above check_radius()).
+  double tube_radius() const;
 
  private:
   void on_goal(const msg::Goal& m);
@@ -177,6 +199,12 @@ class FrontendComponent {
   Bus& bus_;
   FrontendComponentConfig config_;
   KinodynamicAstar astar_;
+  // At the tube clearance, with its checker of the current map (rebuilt on a new map or
+  // radius; null when off).
+  std::unique_ptr<KinodynamicAstar> tube_astar_;
+  std::unique_ptr<CollisionChecker> tube_checker_;
+  std::unique_ptr<FencedChecker> tube_fenced_;
+  bool tube_checker_stale_ = true;
   ReplanStateMachine fsm_;
   Publisher<msg::ReferencePath> path_pub_;
   Publisher<msg::PlannerStatus> status_pub_;

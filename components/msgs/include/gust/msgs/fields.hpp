@@ -66,7 +66,8 @@ GUST_REFLECT(msg::NmpcStatus, GUST_FIELD(header), GUST_FIELD(health), GUST_FIELD
              GUST_FIELD(kkt_residual), GUST_FIELD(max_violation), GUST_FIELD(tracking_error),
              GUST_FIELD(consecutive_failures), GUST_FIELD(replan_request), GUST_FIELD(reason),
              GUST_FIELD(constraint_source), GUST_FIELD(braking), GUST_FIELD(disturbance_bound), GUST_FIELD(corridor_fallbacks),
-             GUST_FIELD(brake_events), GUST_FIELD(rejected_corridors), GUST_FIELD(refused_forces));
+             GUST_FIELD(brake_events), GUST_FIELD(rejected_corridors), GUST_FIELD(refused_forces),
+             GUST_FIELD(min_tube_share), GUST_FIELD(reduced_tube_cycles));
 GUST_REFLECT(msg::GroundTruth, GUST_FIELD(header), GUST_FIELD(position), GUST_FIELD(velocity),
              GUST_FIELD(orientation), GUST_FIELD(angular_velocity), GUST_FIELD(acceleration),
              GUST_FIELD(external_force), GUST_FIELD(commanded_acceleration), GUST_FIELD(clearance));

@@ -52,6 +52,7 @@ struct FrsOptions {
 
 struct SafeEllipsoids {
   std::array<Mat3, kN + 1> safe;       // Q_k = Q_ego (+) Q_ext, m^2
+  std::array<Mat3, kN + 1> body;       // Q_ego,k at the nominal attitude, m^2
   std::array<Mat3, kN + 1> external;   // Q_ext,k: position part of the error set, m^2
   std::array<MatA, kN + 1> error_set;  // E_k (kExact) or Q0_k (kAccumulator), 9x9
   std::array<MatK, kN> gain;           // K_k

@@ -113,6 +113,7 @@ struct NmpcCounters {
   uint64_t skipped_cycles = 0;      // no fresh odometry
   uint64_t setpoints = 0;
   uint64_t replan_requests = 0;
+  uint64_t reduced_tube_cycles = 0; // solves that kept less than the full reachable-set margin on some stage
 };
 
 class NmpcComponent {

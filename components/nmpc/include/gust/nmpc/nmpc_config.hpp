@@ -11,6 +11,13 @@
 // u_hover = [0, 0, 0, |g e3 - b_ext|], u_{-1} the last applied input. When the path end
 // is inside the horizon the `near_goal` weights replace position, input, rate and
 // terminal_position (the released planner's switch).
+//
+// The yaw weights (20, not the 1 used before): the depth camera looks along the heading,
+// so the heading must follow the reference's direction of motion or the vehicle flies
+// into space it has not seen. At 1 the heading took > 3 s to follow a 90 deg turn at
+// 1.5 m/s (1.15 s flown outside the 87 deg field of view; tests/nmpc/nmpc_test.cpp
+// HeadingFollowsATurn...), and in the turbulent forest the velocity was outside the view
+// 55 % of the moving time; chosen by the sweep in docs/results.md (Heading).
 #pragma once
 
 #include <optional>
@@ -31,12 +38,12 @@ using ConfigIssue = gust::ConfigIssue;  // gust/core/validate.hpp
 
 struct CostWeights {
   double position = 7.0;           // 1/m^2
-  double yaw = 1.0;                // 1/rad^2
+  double yaw = 20.0;               // 1/rad^2 (the heading carries the camera: see the file comment)
   double velocity = 0.0;           // s^2/m^2 (stage velocity tracking; off by default)
   Input input = Input::Constant(1.0);   // on [roll_rate, pitch_rate, yaw_rate, T - T_hover]
   Input rate = Input::Constant(80.0);   // on u_k - u_{k-1}
   double terminal_position = 12.0;
-  double terminal_yaw = 1.0;
+  double terminal_yaw = 20.0;
   double terminal_velocity = 20.0;  // only when the path end is inside the horizon
 };
 
@@ -54,6 +61,12 @@ struct NmpcConfig {
   double corridor_penalty = 2000.0;
   double state_penalty = 2000.0;
   FrsOptions frs;  // `frs.*`
+  // `frs.scale_to_corridor`: where a stage's safe ellipsoid (body (+) reachable set) does
+  // not fit its polytope, keep the body's margin and only the share of the reachable-set
+  // margin the polytope has room for (NmpcSolver, tube_share), instead of a constraint
+  // violated on opposite faces at once, whose slacks then sum to a constant and no longer
+  // hold the vehicle anywhere (the forest collisions of issue 16). false: the full margin.
+  bool scale_tube_to_corridor = true;
   // Solver (`solver.*`).
   QpOptions qp;                     // qp.max_iterations, tolerances
   int sqp_max_iterations = 50;      // converged mode

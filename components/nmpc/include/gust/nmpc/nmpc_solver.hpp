@@ -29,6 +29,9 @@
 namespace gust::nmpc {
 
 inline constexpr int kMaxHalfspaces = 32;
+// m: the tightened polytope keeps the interior point that sets a stage's tube share this
+// far inside every face (NmpcSolver::tighten).
+inline constexpr double kTubeShareMargin = 0.01;
 inline constexpr int kQpNx = kNx + kNu;  // QP state: [x; u_prev]
 using NmpcQp = OcpQp<kQpNx, kNu, kMaxHalfspaces, kN>;
 using NmpcQpSolution = OcpQpSolution<kQpNx, kNu, kMaxHalfspaces, kN>;
@@ -90,6 +93,10 @@ struct NmpcSummary {
   double kkt_residual = 0;   // NLP KKT inf-norm at the returned point (QP multipliers)
   double defect = 0;         // inf-norm of the multiple-shooting gaps at the returned point
   double max_violation = 0;  // m, worst tightened corridor violation (stages 1..N)
+  // Smallest share of the reachable-set margin kept on a stage (1: the full safe ellipsoid
+  // everywhere; NmpcConfig::scale_tube_to_corridor), and how many stages kept less.
+  double min_tube_share = 1.0;
+  int reduced_tube_stages = 0;
   double max_state_violation = 0;  // worst |v| / tilt bound violation
   double objective = 0;      // NLP objective incl. L1 penalties
   double frs_ms = 0, qp_ms = 0, rti_ms = 0, total_ms = 0;  // rti_ms: linearise + QP + update
