@@ -676,6 +676,32 @@ TEST(NmpcComponent, WhileForcesAreRefusedTheReachableSetUsesItsMaximumBound) {
       << vec(loop.statuses.samples.back().disturbance_bound()).transpose();
 }
 
+// An estimate outside nominal +- bound (a force step before the statistics confirm it):
+// the model force moves to the band's edge, so the reachable set covers the rest, instead
+// of the lagging nominal leaving a force error beyond anything it covers.
+double commanded_side_acceleration(bool nominal_within_bound) {
+  NmpcComponentConfig config;
+  config.nominal_within_bound = nominal_within_bound;
+  Loop loop(scenario("hover.yaml"), config);
+  loop.bus.timer(50 * kNsPerMs, [&] {
+    if (loop.bus.now() < 500 * kNsPerMs) return;
+    // Estimated 2 m/s^2 on y, nominal still 0 (dead band), residual bound 0.1 -> 0.3.
+    loop.force_pub.publish(estimate(loop.bus.now(), {0, 2.0, 0}, {0, 0, 0}, Eigen::Vector3d::Constant(0.1)));
+  });
+  loop.bus.run_until(900 * kNsPerMs);
+  EXPECT_FALSE(loop.setpoints.samples.empty());
+  return loop.setpoints.samples.empty() ? 0.0 : loop.setpoints.samples.back().acceleration().y();
+}
+
+TEST(NmpcComponent, AnEstimateOutsideTheBoundMovesTheModelForceToTheBandsEdge) {
+  const double within = commanded_side_acceleration(true);
+  const double lagging = commanded_side_acceleration(false);
+  std::printf("commanded a_y after 0.4 s: %.2f m/s^2 (model force at the band's edge, 1.7), %.2f (nominal 0)\n",
+              within, lagging);
+  EXPECT_LT(within, -1.0);               // countering most of the 1.7 m/s^2
+  EXPECT_GT(lagging, -0.3);              // the nominal alone: nothing to counter
+}
+
 std::vector<double> setpoint_trace() {
   Loop loop(scenario("hover.yaml"));
   const msg::ReferencePath path = straight_path(2, {0, 0, 1.2}, {1.5, 0.5, 1.4}, 1.0, 1.0, 300 * kNsPerMs);

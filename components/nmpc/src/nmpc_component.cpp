@@ -174,6 +174,16 @@ void NmpcComponent::on_force(const msg::ExternalForce& m) {
   } else {
     force_bound_ = Eigen::Vector3d::Constant(config_.nmpc.frs.disturbance_bound);
   }
+  if (config_.nominal_within_bound && stats) {
+    // The band force_ +- force_bound_ holds the latest estimate (config comment).
+    const Eigen::Vector3d est = msgs::to_eigen(m.force());
+    for (int i = 0; i < 3; ++i) {
+      const double off = est[i] - force_[i];
+      if (std::abs(off) > force_bound_[i])
+        force_[i] = std::clamp(force_[i] + off - std::copysign(force_bound_[i], off), -config_.force_bound,
+                               config_.force_bound);
+    }
+  }
   have_force_ = true;
   force_received_ = bus_.now();
 }

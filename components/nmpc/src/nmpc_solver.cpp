@@ -132,23 +132,35 @@ void NmpcSolver::tighten(const NmpcProblem& p) {
       body_m[i] = std::sqrt(std::max(0.0, a.dot(w.ell.body[k] * a)));
       tube_m[i] = std::max(0.0, std::sqrt(std::max(0.0, a.dot(w.ell.safe[k] * a))) - body_m[i]);
     }
-    // The share of the reachable-set margin the polytope has room for (tube_margin_share in
-    // nmpc_solver.hpp): the best of two interior candidates, the stage's reference and its
-    // warm-start position.
+    // The share of the reachable-set margin the polytope has room for
+    // (NmpcConfig::scale_tube_to_corridor) at an interior point: from the better of the
+    // stage's reference and warm-start positions, steps away from the limiting face while
+    // they raise the smallest room (kTubeShareIterations).
     if (config_.scale_tube_to_corridor && c.count > 0) {
-      double best = 0.0;
-      for (const Eigen::Vector3d& q : {p.reference[k].position, Eigen::Vector3d(w.x[k].segment<3>(kPos))}) {
-        double share = 1.0;
-        for (int i = 0; i < c.count && share > 0.0; ++i) {
+      // Room for the tube at q, in shares of each face's tube margin (< 0: not even the body).
+      auto share_at = [&](const Eigen::Vector3d& q, int* limiting) {
+        double share = 1e9;
+        for (int i = 0; i < c.count; ++i) {
           const double room = c.halfspaces[i].offset - c.halfspaces[i].normal.dot(q) - body_m[i] - kTubeShareMargin;
-          if (room < 0.0)
-            share = 0.0;
-          else if (tube_m[i] > room)
-            share = room / tube_m[i];
+          const double si = tube_m[i] > 1e-9 ? room / tube_m[i] : (room < 0.0 ? room * 1e3 : 1e9);
+          if (si < share) share = si, *limiting = i;
         }
-        best = std::max(best, share);
+        return share;
+      };
+      int lim = 0;
+      Eigen::Vector3d q = p.reference[k].position;
+      double best = share_at(q, &lim);
+      const Eigen::Vector3d warm = w.x[k].segment<3>(kPos);
+      int lim_warm = 0;
+      if (const double sw = share_at(warm, &lim_warm); sw > best) best = sw, q = warm, lim = lim_warm;
+      double step = 0.05;
+      for (int it = 0; it < kTubeShareIterations && best < 1.0; ++it, step *= 0.85) {
+        const Eigen::Vector3d trial = q - step * c.halfspaces[lim].normal;
+        int lim_trial = 0;
+        const double st = share_at(trial, &lim_trial);
+        if (st > best) best = st, q = trial, lim = lim_trial;
       }
-      w.tube_share[k] = best;
+      w.tube_share[k] = std::clamp(best, 0.0, 1.0);
     }
     for (int i = 0; i < c.count; ++i)
       w.tight_b[k][i] = c.halfspaces[i].offset - body_m[i] - w.tube_share[k] * tube_m[i];

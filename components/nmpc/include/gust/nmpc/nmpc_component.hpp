@@ -21,7 +21,9 @@
 //     [`disturbance_bound_min`, `disturbance_bound_max`]; the maximum while no usable
 //     estimate is fresh and while estimates are being refused (the force is in doubt,
 //     e.g. the first keyframes of a real step); frs.disturbance_bound when not adaptive or
-//     without statistics.
+//     without statistics. With `nominal_within_bound`, an axis whose raw `force` lies
+//     farther than that bound from b_ext moves b_ext to the band's edge (a step before the
+//     statistics confirm it: the rest of the error is then what the reachable set covers).
 //   reference_path (msg::ReferencePath, latched): stage k takes the path at
 //     t_k = t0 + k ts (linear between samples; yaw unwrapped; after the end: the end
 //     position at rest). path_end_in_horizon when the end is before t_N and the path

@@ -46,6 +46,13 @@ struct NmpcComponentConfig {
   // disturbance_bound_max (the force is unknown). false, or estimates without statistics:
   // the constant frs.disturbance_bound. `adaptive_disturbance_bound`.
   bool adaptive_disturbance_bound = true;
+  // true: the model's force never lies farther than the reachable-set bound from the
+  // latest accepted estimate: an axis whose estimate left the band nominal +- bound moves
+  // the model force to the band's edge (a force step before the statistics confirm it,
+  // a gust beyond the bound). The nominal alone lags a step by its detection time, during
+  // which the force error exceeds anything the reachable set covers (wind shear).
+  // `nominal_within_bound`.
+  bool nominal_within_bound = true;
   double disturbance_bound_min = 0.3;  // `disturbance_bound_min`, m/s^2, in [0, disturbance_bound_max]
   double disturbance_bound_max = 1.5;  // `disturbance_bound_max`, m/s^2, in (0, 5]
   // Never unconstrained: a new path is flown with the previous corridor's polytopes that

@@ -32,6 +32,9 @@ inline constexpr int kMaxHalfspaces = 32;
 // m: the tightened polytope keeps the interior point that sets a stage's tube share this
 // far inside every face (NmpcSolver::tighten).
 inline constexpr double kTubeShareMargin = 0.01;
+// Subgradient steps (5 cm, shrinking by 15 % each) that move that point away from the
+// face that limits it.
+inline constexpr int kTubeShareIterations = 30;
 inline constexpr int kQpNx = kNx + kNu;  // QP state: [x; u_prev]
 using NmpcQp = OcpQp<kQpNx, kNu, kMaxHalfspaces, kN>;
 using NmpcQpSolution = OcpQpSolution<kQpNx, kNu, kMaxHalfspaces, kN>;
