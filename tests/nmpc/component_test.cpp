@@ -484,6 +484,48 @@ TEST(NmpcComponent, ReplanRequestWhenTheReferenceIsOutOfReach) {
   EXPECT_GE(nmpc.counters().replan_requests, 1u);
 }
 
+// A reference that runs away at `speed` from a vehicle at rest, with the reachable set
+// at its maximum bound (no force estimate yet): the status of the last cycle.
+msg::NmpcStatus status_with_reference_ahead(double speed, bool covers_tube) {
+  LockstepBus bus;
+  NmpcComponentConfig config;
+  config.replan_distance_covers_tube = covers_tube;
+  NmpcComponent nmpc(bus, config);
+  Recorder<msg::NmpcStatus> statuses(bus, "nmpc_status");
+  auto odom_pub = bus.advertise<msg::Odometry>("odometry");
+  auto path_pub = bus.advertise<msg::ReferencePath>("reference_path");
+  bus.timer(10 * kNsPerMs, [&] {
+    msg::Odometry o;
+    o.header(msgs::make_header(bus.now(), 0, "world"));
+    o.position(msgs::to_msg(Eigen::Vector3d(0, 0, 1)));
+    o.orientation(msgs::to_msg(Eigen::Quaterniond::Identity()));
+    o.status(msg::ESTIMATE_OK);
+    odom_pub.publish(o);
+  });
+  bus.run_until(200 * kNsPerMs);
+  const msg::ReferencePath path = straight_path(9, {0, 0, 1}, {12, 0, 1}, speed, 20.0, bus.now());
+  path_pub.publish(path);
+  auto corridor_pub = bus.advertise<msg::Corridor>("corridor");
+  corridor_pub.publish(one_box_corridor(path, box({-1, -2, 0}, {13, 2, 2})));
+  bus.run_until(400 * kNsPerMs);
+  EXPECT_FALSE(statuses.samples.empty());
+  return statuses.samples.empty() ? msg::NmpcStatus{} : statuses.samples.back();
+}
+
+TEST(NmpcComponent, ALagTheReachableSetExplainsAsksForNoReplan) {
+  // At 2.1 m/s the prediction ends 1.0-1.5 m behind: within 1 m + the ~0.56 m the
+  // reachable set explains at stage 20, beyond the 1 m alone.
+  const msg::NmpcStatus covered = status_with_reference_ahead(2.1, true);
+  const msg::NmpcStatus plain = status_with_reference_ahead(2.1, false);
+  EXPECT_FALSE(covered.replan_request()) << covered.reason();
+  ASSERT_TRUE(plain.replan_request());
+  EXPECT_NE(plain.reason().find("at stage 20 (> 1.00 m)"), std::string::npos) << plain.reason();
+  // Far beyond the tube: requested either way, the reason says what the tube explained.
+  const msg::NmpcStatus far = status_with_reference_ahead(3.0, true);
+  ASSERT_TRUE(far.replan_request());
+  EXPECT_NE(far.reason().find("its reachable set explains)"), std::string::npos) << far.reason();
+}
+
 // ---- never unconstrained (issues 16 and 20) ------------------------------------------
 
 // Worst margin of the body (radius r) to the inside of the box [lo, hi] over the truth

@@ -1,5 +1,7 @@
 #include "gust/nmpc/nmpc_component.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -526,12 +528,20 @@ void NmpcComponent::on_cycle() {
 
   bool replan = false;
   if (path_) {
-    double worst = 0.0;
+    double worst = 0.0, worst_excess = -1.0, worst_tube = 0.0;
     int worst_k = 0;
     if (have_prediction_)
       for (int k = 0; k <= kN; ++k) {
         const double d = (prediction_.x[k].segment<3>(kPos) - problem_.reference[k].position).norm();
-        if (d > worst) worst = d, worst_k = k;
+        double tube = 0.0;
+        if (config_.replan_distance_covers_tube && d > config_.replan_reference_distance) {
+          const Eigen::SelfAdjointEigenSolver<Mat3> eig(prediction_.safe_ellipsoid[k], Eigen::EigenvaluesOnly);
+          if (eig.info() == Eigen::Success)
+            tube = std::max(0.0, std::sqrt(std::max(0.0, eig.eigenvalues().maxCoeff())) -
+                                     config_.nmpc.frs.body_radius);
+        }
+        const double excess = d - config_.replan_reference_distance - tube;
+        if (excess > worst_excess) worst_excess = excess, worst = d, worst_k = k, worst_tube = tube;
       }
     if (consecutive_failures_ > config_.max_consecutive_failures) {
       replan = true;
@@ -540,10 +550,12 @@ void NmpcComponent::on_cycle() {
       replan = true;
       reason = fmt("odometry %.2f m from the prediction (> %.2f m)", odometry_deviation,
                    config_.replan_odometry_distance);
-    } else if (worst > config_.replan_reference_distance) {
+    } else if (worst_excess > 0.0) {
       replan = true;
       reason = fmt("prediction %.2f m from the reference at stage %.0f", worst, worst_k) +
-               fmt(" (> %.2f m)", config_.replan_reference_distance);
+               (worst_tube > 0.0 ? fmt(" (> %.2f m", config_.replan_reference_distance) +
+                                       fmt(" + %.2f m its reachable set explains)", worst_tube)
+                                 : fmt(" (> %.2f m)", config_.replan_reference_distance));
     }
   }
   if (replan) ++counters_.replan_requests;

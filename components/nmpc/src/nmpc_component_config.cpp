@@ -80,6 +80,7 @@ NmpcComponentConfig NmpcComponentConfig::load(const ConfigNode& root) {
   c.corridor_wait_s = n.get<double>("corridor_wait_s", c.corridor_wait_s, in_range(0.0, 5.0));
   auto dist = [](const double& v) -> std::string { return v > 0.0 && v <= 100.0 ? "" : "a value in (0, 100]"; };
   c.replan_reference_distance = n.get<double>("replan_reference_distance", c.replan_reference_distance, dist);
+  c.replan_distance_covers_tube = n.get<bool>("replan_distance_covers_tube", c.replan_distance_covers_tube);
   c.max_consecutive_failures = n.get<int>("max_consecutive_failures", c.max_consecutive_failures, in_range(0, 100));
   c.replan_odometry_distance = n.get<double>("replan_odometry_distance", c.replan_odometry_distance, dist);
   c.setpoint_lead_s = n.get<double>("setpoint_lead_s", c.setpoint_lead_s, in_range(0.0, 0.5));

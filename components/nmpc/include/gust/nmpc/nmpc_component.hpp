@@ -74,9 +74,12 @@
 //     DEGRADED = not usable (corridor violation > solver.usable_violation) or slower than
 //     `cycle_budget_ms`, FAILED = solver failure or no fresh odometry), path_id, solve /
 //     cycle ms, iterations, KKT residual, max violation, tracking error |reference(t0) -
-//     measured position|, consecutive failures, replan_request with the reason, the
-//     constraint source, the FRS bound used, and the fallback / brake / rejected-corridor /
-//     refused-force counters.
+//     measured position|, consecutive failures, replan_request with the reason (a stage
+//     farther than `replan_reference_distance` from its reference beyond what its
+//     reachable set explains, `replan_distance_covers_tube`; too many failed solves;
+//     odometry far from the last prediction), the constraint source, the FRS bound used,
+//     the fallback / brake / rejected-corridor / refused-force counters, and the tube
+//     share (min_tube_share, reduced_tube_cycles: frs.scale_to_corridor).
 // Rates: one control cycle every 1 / `control_rate_hz` (= 1 / model.ts, 20 Hz); setpoints at
 //   `setpoint_rate_hz`.
 // Time budget: the cycle is one solve_rti (FRS ellipsoids + one QP; about 1 ms on a

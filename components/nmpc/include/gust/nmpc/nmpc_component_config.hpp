@@ -65,6 +65,11 @@ struct NmpcComponentConfig {
   // its reference sample, more than max_consecutive_failures failed solves in a row, or
   // odometry farther than replan_odometry_distance from the previous prediction at now.
   double replan_reference_distance = 1.0;  // `replan_reference_distance`, m, in (0, 100]
+  // true: a stage's distance counts only beyond what its reachable set explains (the safe
+  // ellipsoid's largest semi-axis less the body radius): a vehicle pushed about inside its
+  // tube is not off its path, as a nominal-force change inside the residual bound is no
+  // reason to replan either. `replan_distance_covers_tube`.
+  bool replan_distance_covers_tube = true;
   int max_consecutive_failures = 2;        // `max_consecutive_failures`, in [0, 100]
   double replan_odometry_distance = 2.0;   // `replan_odometry_distance`, m, in (0, 100]
   // Roll and pitch of stage 0. true (default): measured, like p, v and yaw. false: the
