@@ -1,4 +1,5 @@
-// gust_replay: publishes a recording back at its original timing.
+// gust_replay: publishes a recording (SQLite bag or MCAP, told apart by content) back at
+// its original timing.
 //   gust_replay flight.db                                   all topics, real time, over DDS
 //   gust_replay flight.db --include imu --include rotor_speeds --include pose_measurement
 //       --include depth_points                              sensors only: run the stack live
@@ -28,7 +29,8 @@ namespace {
 // messages carry wall-clock solve times (external_force.solve_ms, nmpc_status): those
 // topics differ run to run by design, the others must not.
 std::string digests_json(const std::string& path) {
-  gust::record::BagReader reader(path);
+  const auto opened = gust::record::open_recording(path);
+  const auto& reader = *opened;
   std::map<std::string, uint64_t> h;
   const auto mix = [](uint64_t* x, const void* p, size_t n) {
     for (size_t i = 0; i < n; ++i) *x = (*x ^ static_cast<const uint8_t*>(p)[i]) * 1099511628211ull;
@@ -61,7 +63,7 @@ int main(int argc, char** argv) {
   double wait_s = 1.0;
   bool lockstep = false, json = false, overwrite = false;
   gust::add_common_options(cli, &opt, false);
-  cli.add_option("file", path, "bag file")->required()->check(CLI::ExistingFile);
+  cli.add_option("file", path, "recording: SQLite bag or MCAP (told apart by content)")->required()->check(CLI::ExistingFile);
   cli.add_option("--rate", ro.rate, "playback speed factor")->capture_default_str();
   cli.add_option("--offset", ro.offset_s, "start this many seconds into the recording")->capture_default_str();
   cli.add_flag("--loop", ro.loop, "start over at the end");
@@ -73,7 +75,7 @@ int main(int argc, char** argv) {
   cli.add_option("--run", runs,
                  "with --lockstep: COMPONENT or COMPONENT=CONFIG to run in-process (repeatable): " +
                      gust::apps::in_process_names());
-  cli.add_option("-o,--output", output, "with --lockstep: bag file for the components' outputs");
+  cli.add_option("-o,--output", output, "with --lockstep: file for the components' outputs (.mcap: MCAP, else SQLite)");
   cli.add_flag("--overwrite", overwrite, "replace an existing --output file");
   cli.add_flag("--json", json, "print a JSON summary line at the end");
   if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
@@ -90,7 +92,8 @@ int main(int argc, char** argv) {
     if (!lockstep && (!runs.empty() || !output.empty()))
       throw gust::ConfigError("--run and --output need --lockstep");
     const auto& stop = gust::install_stop_signals();
-    gust::record::BagReader reader(path);
+    const auto opened = gust::record::open_recording(path);  // SQLite bag or MCAP, by content
+    const auto& reader = *opened;
     const auto info = reader.info();
     const auto t0 = std::chrono::steady_clock::now();
     std::string summary;
@@ -112,14 +115,14 @@ int main(int argc, char** argv) {
         components.push_back(it->second(bus, config));
       }
       gust::record::Replayer replayer(bus, reader, ro);
-      std::unique_ptr<gust::record::BagWriter> writer;
+      std::unique_ptr<gust::record::RecordingWriter> writer;
       std::unique_ptr<gust::record::Recorder> recorder;
       if (!output.empty()) {
         gust::record::BagWriterOptions wo;
         wo.software_version = gust::version_string();
         wo.vehicle = opt.vehicle;
         wo.start_ns = bus.now();
-        writer = std::make_unique<gust::record::BagWriter>(output, wo, overwrite);
+        writer = gust::record::create_recording(output, gust::record::format_for_path(output), wo, overwrite);
         gust::record::RecorderConfig rc;
         rc.exclude = replayer.topics();  // the inputs are in the source file already
         recorder = std::make_unique<gust::record::Recorder>(bus, *writer, rc);

@@ -20,3 +20,9 @@ if(TARGET gust_bag AND TARGET gust_replay)
   add_dependencies(gust_bag_tools_tests gust_bag gust_replay)
   gtest_discover_tests(gust_bag_tools_tests PROPERTIES TIMEOUT 300)
 endif()
+
+# The MCAP writer and reader (no DDS).
+add_executable(gust_mcap_tests mcap_test.cpp)
+target_link_libraries(gust_mcap_tests PRIVATE gust_record_lib GTest::gtest_main gust_warnings)
+gtest_discover_tests(gust_mcap_tests)
+

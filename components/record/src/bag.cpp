@@ -34,13 +34,9 @@ void finalize(sqlite3_stmt*& s) {
 // ---------------------------------------------------------------- writer
 
 BagWriter::BagWriter(const std::string& path, const BagWriterOptions& options, bool overwrite)
-    : path_(path), options_(options), start_ns_(options.start_ns) {
+    : RecordingWriter(path, options) {
   if (options_.batch_messages == 0) throw BagError("BagWriter: batch_messages must be > 0");
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec)) {
-    if (!overwrite) throw BagError(path + ": file exists (refusing to overwrite a recording)");
-    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix, ec);
-  }
+  prepare_path(overwrite, {"-wal", "-shm"});
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
     const std::string e = sqlite_error(db_);
     sqlite3_close(db_);
@@ -103,25 +99,14 @@ int64_t BagWriter::add_topic(const std::string& name, const std::string& type_na
   sqlite3_finalize(s);
   if (rc != SQLITE_DONE) throw BagError(path_ + ": cannot add topic '" + name + "': " + sqlite_error(db_));
   const int64_t id = sqlite3_last_insert_rowid(db_);
-  topics_[id] = TopicState{};
+  topics_[id] = TopicState{name};
   return id;
 }
 
 void BagWriter::write(int64_t topic_id, TimeNs receive_ns, TimeNs source_ns, uint32_t seq,
                       std::span<const uint8_t> data, bool has_seq) {
   if (closed_) throw BagError(path_ + ": write after close");
-  auto it = topics_.find(topic_id);
-  if (it == topics_.end()) throw BagError(path_ + ": write to unknown topic id " + std::to_string(topic_id));
-  TopicState& t = it->second;
-  if (has_seq && t.seen && seq != t.last_seq + 1 && seq > t.last_seq) {
-    const uint64_t missing = seq - t.last_seq - 1;
-    t.gaps += missing;
-    gap_count_ += missing;
-  }
-  if (has_seq) {
-    t.seen = true;
-    t.last_seq = seq;
-  }
+  TopicState& t = count_sample(topic_id, receive_ns, seq, has_seq);
   begin_if_needed();
   sqlite3_bind_int64(insert_msg_, 1, topic_id);
   sqlite3_bind_int64(insert_msg_, 2, receive_ns);
@@ -131,11 +116,12 @@ void BagWriter::write(int64_t topic_id, TimeNs receive_ns, TimeNs source_ns, uin
   const int rc = sqlite3_step(insert_msg_);
   sqlite3_reset(insert_msg_);
   sqlite3_clear_bindings(insert_msg_);
-  if (rc != SQLITE_DONE) throw BagError(path_ + ": cannot write a sample: " + sqlite_error(db_));
-  ++t.count;
-  ++message_count_;
-  if (!start_ns_) start_ns_ = receive_ns;
-  if (!end_ns_ || receive_ns > *end_ns_) end_ns_ = receive_ns;
+  if (rc != SQLITE_DONE) {
+    // count_sample counted it: take it back, the row is not in the file.
+    --t.count;
+    --message_count_;
+    throw BagError(path_ + ": cannot write a sample: " + sqlite_error(db_));
+  }
   if (++pending_ >= options_.batch_messages) flush();
 }
 
@@ -189,7 +175,7 @@ void BagWriter::close() {
 
 // ---------------------------------------------------------------- reader
 
-BagReader::BagReader(const std::string& path) : path_(path) {
+BagReader::BagReader(const std::string& path) : RecordingReader(path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw BagError(path + ": no such file");
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
@@ -263,25 +249,6 @@ BagReader::BagReader(const std::string& path) : path_(path) {
 
 BagReader::~BagReader() { sqlite3_close(db_); }
 
-void BagReader::fail(const std::string& what) const { throw BagError(path_ + ": " + what); }
-
-const BagTopic* BagReader::find_topic(const std::string& name) const {
-  for (const auto& t : topics_)
-    if (t.name == name) return &t;
-  return nullptr;
-}
-
-const BagTopic* BagReader::topic_by_id(int64_t id) const {
-  for (const auto& t : topics_)
-    if (t.id == id) return &t;
-  return nullptr;
-}
-
-std::string BagReader::metadata(const std::string& key, const std::string& fallback) const {
-  auto it = metadata_.find(key);
-  return it == metadata_.end() ? fallback : it->second;
-}
-
 BagInfo BagReader::info() const {
   BagInfo info;
   info.metadata = metadata_;
@@ -312,6 +279,24 @@ BagInfo BagReader::info() const {
   return info;
 }
 
+class BagReader::SqliteSource : public MessageSource {
+ public:
+  SqliteSource(const BagReader* reader, sqlite3_stmt* stmt) : reader_(reader), stmt_(stmt) {}
+  ~SqliteSource() override {
+    if (stmt_) sqlite3_finalize(stmt_);
+  }
+  SqliteSource(const SqliteSource&) = delete;
+  SqliteSource& operator=(const SqliteSource&) = delete;
+  bool next(BagMessage* out) override;
+
+ private:
+  const BagReader* reader_;
+  sqlite3_stmt* stmt_;
+  uint64_t rows_ = 0;  // handed out so far
+  int64_t last_row_id_ = 0;
+  TimeNs last_receive_ns_ = 0;
+};
+
 BagReader::Cursor BagReader::read(const BagQuery& q) const {
   std::string sql =
       "SELECT topic_id, receive_ns, source_ns, seq, data, id FROM messages WHERE receive_ns >= ? AND receive_ns <= ?";
@@ -325,23 +310,10 @@ BagReader::Cursor BagReader::read(const BagQuery& q) const {
   if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr) != SQLITE_OK) fail("cannot query: " + sqlite_error(db_));
   sqlite3_bind_int64(s, 1, q.from_receive_ns);
   sqlite3_bind_int64(s, 2, q.to_receive_ns);
-  return Cursor(this, s);
+  return Cursor(std::make_unique<SqliteSource>(this, s));
 }
 
-BagReader::Cursor::~Cursor() {
-  if (stmt_) sqlite3_finalize(stmt_);
-}
-
-BagReader::Cursor::Cursor(Cursor&& o) noexcept
-    : reader_(o.reader_),
-      stmt_(o.stmt_),
-      rows_(o.rows_),
-      last_row_id_(o.last_row_id_),
-      last_receive_ns_(o.last_receive_ns_) {
-  o.stmt_ = nullptr;
-}
-
-bool BagReader::Cursor::next(BagMessage* out) {
+bool BagReader::SqliteSource::next(BagMessage* out) {
   if (!stmt_) return false;
   const int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_DONE) {

@@ -7,7 +7,7 @@
 
 namespace gust::record {
 
-PayloadCheckResult check_payloads(const BagReader& reader, const std::function<void(const UndecodableRow&)>& on_bad) {
+PayloadCheckResult check_payloads(const RecordingReader& reader, const std::function<void(const UndecodableRow&)>& on_bad) {
   struct TopicDecoder {
     const BagTopic* topic = nullptr;
     const MessageType* type = nullptr;

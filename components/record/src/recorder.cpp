@@ -43,7 +43,7 @@ bool topic_selected(const std::string& topic, const std::vector<std::string>& in
   return matches(include) && !matches(exclude);
 }
 
-Recorder::Recorder(Bus& bus, BagWriter& writer, const RecorderConfig& config) : bus_(bus), writer_(writer) {
+Recorder::Recorder(Bus& bus, RecordingWriter& writer, const RecorderConfig& config) : bus_(bus), writer_(writer) {
   for (const auto& info : msgs::topic_catalog()) {
     if (!topic_selected(info.topic, config.include, config.exclude)) continue;
     auto s = std::make_unique<Stream>(Stream{info.topic, info.type, 0});

@@ -27,7 +27,7 @@ std::string Replayer::failure() const {
   return out;
 }
 
-Replayer::Replayer(Bus& bus, const BagReader& reader, const ReplayOptions& options)
+Replayer::Replayer(Bus& bus, const RecordingReader& reader, const ReplayOptions& options)
     : bus_(bus), reader_(reader), options_(options) {
   if (const std::string e = options_.validate(); !e.empty()) throw std::invalid_argument("replay: " + e);
   // Topics with no samples in the file are not advertised (so a lockstep run can record

@@ -1,12 +1,13 @@
-// Recorder: the gust_record process around BagWriter.
+// Recorder: the gust_record process around a RecordingWriter (SQLite bag or MCAP).
 //
 // Inputs: every system topic of the catalog (gust/msgs/messages.hpp) whose relative name
 //   matches `include` and no `exclude` pattern (shell globs, e.g. "nmpc_*"), each with its
 //   type's default QoS (latched topics: transient local, so the latest map, path and
 //   corridor are in the file even when they were published before the recorder started).
-// Output: the bag file. Each sample is stored as CDR with its receive time (bus.now()),
+// Output: the recording file. Each sample is stored as CDR with its receive time (bus.now()),
 //   its header stamp and seq; seq gaps are counted as drops per topic.
-// Timer: `flush_period_s` commits the open batch (bounds what a crash can lose).
+// Timer: `flush_period_s` flushes the writer (bag: commits the open batch; MCAP: writes
+//   the open chunk), which bounds what a crash can lose.
 // A storage failure (disk full...) is logged, counted and stops recording; failed()
 // tells the app to exit non-zero. Nothing throws from the handlers.
 #pragma once
@@ -19,7 +20,7 @@
 #include "gust/core/bus.hpp"
 #include "gust/core/config.hpp"
 #include "gust/core/log.hpp"
-#include "gust/record/bag.hpp"
+#include "gust/record/recording.hpp"
 
 namespace gust::record {
 
@@ -43,7 +44,7 @@ bool topic_selected(const std::string& topic, const std::vector<std::string>& in
 class Recorder {
  public:
   // Subscribes and registers the topics in `writer`. Throws BagError if that fails.
-  Recorder(Bus& bus, BagWriter& writer, const RecorderConfig& config);
+  Recorder(Bus& bus, RecordingWriter& writer, const RecorderConfig& config);
 
   const std::vector<std::string>& topics() const { return topics_; }
   uint64_t recorded() const { return recorded_; }
@@ -60,7 +61,7 @@ class Recorder {
   void flush();
 
   Bus& bus_;
-  BagWriter& writer_;
+  RecordingWriter& writer_;
   std::vector<std::unique_ptr<Stream>> streams_;
   std::vector<std::string> topics_;
   std::vector<uint8_t> buffer_;

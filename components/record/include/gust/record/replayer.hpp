@@ -1,4 +1,4 @@
-// Replayer: the gust_replay process around BagReader.
+// Replayer: the gust_replay process around a RecordingReader (SQLite bag or MCAP).
 //
 // Publishes the recorded samples of the selected topics (globs on the recorded names,
 // then `remap` from -> to) at their original timing: the sample received at r is
@@ -13,7 +13,8 @@
 // A sample that does not decode is skipped and counted (the first one is kept in
 // failure(): bag, row, topic, receive time and why); a read error (a corrupt page) ends
 // the replay after everything before it was published (error() names the bag, the last
-// row read and SQLite's reason). Either makes failed() true: gust_replay exits 1. A type
+// row read and what failed: SQLite's reason, or the MCAP chunk's offset and CRC /
+// decompression error). Either makes failed() true: gust_replay exits 1. A type
 // unknown to this build fails at construction (BagError naming topic and type).
 #pragma once
 
@@ -27,7 +28,7 @@
 #include "gust/core/bus.hpp"
 #include "gust/core/lockstep_bus.hpp"
 #include "gust/core/log.hpp"
-#include "gust/record/bag.hpp"
+#include "gust/record/recording.hpp"
 
 namespace gust::record {
 
@@ -46,7 +47,7 @@ struct ReplayOptions {
 class Replayer {
  public:
   // Throws BagError (unknown type, nothing selected) or std::invalid_argument (options).
-  Replayer(Bus& bus, const BagReader& reader, const ReplayOptions& options);
+  Replayer(Bus& bus, const RecordingReader& reader, const ReplayOptions& options);
 
   // Bus time the next sample is due; nullopt when the recording is exhausted.
   std::optional<TimeNs> next_due() const;
@@ -83,10 +84,10 @@ class Replayer {
   TimeNs due(TimeNs receive_ns) const;
 
   Bus& bus_;
-  const BagReader& reader_;
+  const RecordingReader& reader_;
   ReplayOptions options_;
   std::map<int64_t, Stream> streams_;
-  std::optional<BagReader::Cursor> cursor_;
+  std::optional<RecordingCursor> cursor_;
   BagMessage next_;
   bool pending_ = false;
   TimeNs bag_origin_ = 0;
