@@ -1,0 +1,2 @@
+add_executable(gust_bench_mcap bench_mcap.cpp)
+target_link_libraries(gust_bench_mcap PRIVATE gust_record_lib gust_warnings)
