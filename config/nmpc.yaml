@@ -58,7 +58,7 @@ component:                # the gust_nmpc process (nmpc_component_config.hpp)
   disturbance_bound_max: 1.5        # m/s^2, ceiling (and the bound while the force is unknown)
   corridor_wait_s: 0.3    # s a new path flies inside the previous polytopes before braking for its corridor
   replan_reference_distance: 1.0  # m, prediction stage vs its reference sample
-  replan_distance_covers_tube: true  # ... beyond what the stage's reachable set explains
+  replan_distance_covers_tube: false # true: only beyond what the stage's reachable set explains (off: less safe, results.md)
   max_consecutive_failures: 2     # more failed solves in a row -> replan request
   replan_odometry_distance: 2.0   # m, odometry vs the previous prediction
   setpoint_lead_s: 0.15   # s: setpoint acceleration/attitude/thrust this far ahead (attitude lag)

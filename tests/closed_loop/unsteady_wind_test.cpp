@@ -23,9 +23,10 @@ TrialResult fly(const std::string& scenario, uint64_t seed, Method method = Meth
   return run_trial(s);
 }
 
-// Regression flights on seeds whose 20-seed statistics are in Table III (docs/results.md);
-// where the class misses issue 16's targets (turbulent_forest, wind_shear) only seeds that
-// fly are pinned here and the table gives the failure rate.
+// Regression flights on seeds whose 20-seed statistics are in Table III (docs/results.md):
+// every class now reaches the goal on all 20 seeds with a worst clearance >= 0.12 m, so
+// the pinned seeds assert issue 16's 0.1 m; the replan caps sit above the grid's maxima
+// (the forest's 15-replan target is not met: 101 at most).
 struct ClassCase {
   const char* scenario;
   std::vector<uint64_t> seeds;
@@ -51,9 +52,9 @@ TEST_P(UnsteadyWind, ProposedReachesTheGoalNeverUnconstrained) {
 INSTANTIATE_TEST_SUITE_P(Classes, UnsteadyWind,
                          ::testing::Values(ClassCase{"payload_step", {1, 2}, 0.2, 15},
                                            ClassCase{"model_mismatch", {1, 2}, 0.2, 15},
-                                           ClassCase{"gap_crosswind", {1, 2}, 0.03, 60},
-                                           ClassCase{"wind_shear", {1, 2}, 0.03, 60},
-                                           ClassCase{"turbulent_forest", {2}, 0.03, 200}),
+                                           ClassCase{"gap_crosswind", {1, 2}, 0.1, 20},
+                                           ClassCase{"wind_shear", {1, 2}, 0.1, 20},
+                                           ClassCase{"turbulent_forest", {2}, 0.1, 150}),
                          [](const auto& info) { return std::string(info.param.scenario); });
 
 // The payload step is what the force-unaware stack cannot fly (it sinks onto the ground

@@ -75,8 +75,9 @@
 //     `cycle_budget_ms`, FAILED = solver failure or no fresh odometry), path_id, solve /
 //     cycle ms, iterations, KKT residual, max violation, tracking error |reference(t0) -
 //     measured position|, consecutive failures, replan_request with the reason (a stage
-//     farther than `replan_reference_distance` from its reference beyond what its
-//     reachable set explains, `replan_distance_covers_tube`; too many failed solves;
+//     farther than `replan_reference_distance` from its reference (with
+//     `replan_distance_covers_tube`, off by default: beyond what its reachable set
+//     explains); too many failed solves;
 //     odometry far from the last prediction), the constraint source, the FRS bound used,
 //     the fallback / brake / rejected-corridor / refused-force counters, and the tube
 //     share (min_tube_share, reduced_tube_cycles: frs.scale_to_corridor).

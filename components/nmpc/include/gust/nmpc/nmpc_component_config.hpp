@@ -68,8 +68,10 @@ struct NmpcComponentConfig {
   // true: a stage's distance counts only beyond what its reachable set explains (the safe
   // ellipsoid's largest semi-axis less the body radius): a vehicle pushed about inside its
   // tube is not off its path, as a nominal-force change inside the residual bound is no
-  // reason to replan either. `replan_distance_covers_tube`.
-  bool replan_distance_covers_tube = true;
+  // reason to replan either. Off by default: in the turbulent forest it halved the replans
+  // but tripled the cycles flown with the corridor violated, one flight's clearance fell to
+  // 0.03 m and one collided (docs/results.md, Table III). `replan_distance_covers_tube`.
+  bool replan_distance_covers_tube = false;
   int max_consecutive_failures = 2;        // `max_consecutive_failures`, in [0, 100]
   double replan_odometry_distance = 2.0;   // `replan_odometry_distance`, m, in (0, 100]
   // Roll and pitch of stage 0. true (default): measured, like p, v and yaw. false: the
