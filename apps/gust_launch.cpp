@@ -3,6 +3,7 @@
 //   gust_launch config/launch/demo.yaml --domain 7 --log-dir build/demo-logs
 //   gust_launch config/launch/demo.yaml --set sim.args+=[--seed,3] --set record.enabled=false
 //   gust_launch config/launch/demo.yaml --dry-run             print the commands only
+//   gust_launch config/launch/demo.yaml --security build/keystore   DDS-Security on (scripts/security)
 // Every line a process prints comes out as "[name] line"; the supervisor's own as
 // "[launch] ...". Exit code: the ends_launch process's (the sim), non-zero when a required
 // process fails for good, 128 + signal after SIGINT/SIGTERM, 2 for a bad launch file.
@@ -54,6 +55,7 @@ int main(int argc, char** argv) {
   std::string build_dir;
   std::string root_dir;
   std::string log_dir;
+  std::string security;
   std::vector<std::string> overrides;
   double stop_timeout_s = -1;
   bool dry_run = false;
@@ -65,6 +67,9 @@ int main(int argc, char** argv) {
                  "working directory of every process; relative paths in the launch file resolve there (default: "
                  "the current directory)")
       ->check(CLI::ExistingDirectory);
+  CLI::Option* security_option = cli.add_option("--security", security,
+                 "DDS-Security keystore (scripts/security) given to every app as --security DIR (default: the "
+                 "file's security key; apps also read $GUST_SECURITY_DIR)");
   cli.add_option("--log-dir", log_dir, "also write <name>.log per process and launch.log (everything) here");
   cli.add_option("--set", overrides,
                  "override before loading: NAME.KEY=VALUE (YAML value), NAME.args+=VALUE (append), KEY=VALUE; "
@@ -85,6 +90,7 @@ int main(int argc, char** argv) {
     resolve.apps_dir = build_dir.empty() ? own_dir(argv[0]) : (fs::path(build_dir) / "apps").string();
     resolve.root_dir = root_dir;
     if (domain >= 0) resolve.domain = domain;
+    if (security_option->count() > 0) resolve.security = security;
     specs = gust::launch::make_process_specs(config, resolve);
   } catch (const gust::ConfigError& e) {
     std::cerr << "gust_launch: " << e.what() << "\n";

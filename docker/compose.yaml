@@ -16,6 +16,12 @@
 # docker/.env sets the vehicle namespace, DDS domain and DDS profile; override any of them
 # from the shell (GUST_DOMAIN=101 docker-compose ...).
 #
+# DDS-Security: every service mounts the keystore folder GUST_KEYSTORE (scripts/security
+# writes it; default build/keystore) read-only at /etc/gust/keystore, and
+#   GUST_SECURITY_DIR=/etc/gust/keystore docker-compose -f docker/compose.yaml --profile sim up
+# turns security on in every process. The image runs as uid 10001: the keys must be
+# readable by it (docs/security.md).
+#
 # Host networking (DDS multicast discovery reaches the other hosts, no port mapping),
 # host IPC (the Fast DDS shared-memory transport of config/dds/local.xml between
 # containers) and host PID namespace (every container's process would otherwise be PID 1,
@@ -35,6 +41,9 @@ x-gust-service: &gust-service
   restart: on-failure
   environment:
     FASTRTPS_DEFAULT_PROFILES_FILE: /opt/gust/config/dds/${GUST_DDS_PROFILE:-local}.xml
+    # DDS-Security (docs/security.md): /etc/gust/keystore turns it on in every process
+    # (and the healthchecks' gust_topic, as the mission identity); "" leaves it off.
+    GUST_SECURITY_DIR: ${GUST_SECURITY_DIR:-}
 
 x-gust-healthcheck-timing: &gust-healthcheck-timing
   interval: 15s
@@ -54,6 +63,7 @@ services:
               --vehicle, "${GUST_VEHICLE:-uav1}", --domain, "${GUST_DOMAIN:-100}",
               --log-level, "${GUST_LOG_LEVEL:-info}"]
     volumes:
+      - ${GUST_KEYSTORE:-../build/keystore}:/etc/gust/keystore:ro
       - ../config/mapping.yaml:/opt/gust/config/mapping.yaml:ro
       - ../config/dds:/opt/gust/config/dds:ro
       - mapping_state:/var/lib/gust/mapping
@@ -69,6 +79,7 @@ services:
               --vehicle, "${GUST_VEHICLE:-uav1}", --domain, "${GUST_DOMAIN:-100}",
               --log-level, "${GUST_LOG_LEVEL:-info}"]
     volumes:
+      - ${GUST_KEYSTORE:-../build/keystore}:/etc/gust/keystore:ro
       - ../config/force_estimator.yaml:/opt/gust/config/force_estimator.yaml:ro
       - ../config/dds:/opt/gust/config/dds:ro
     healthcheck:
@@ -82,6 +93,7 @@ services:
               --vehicle, "${GUST_VEHICLE:-uav1}", --domain, "${GUST_DOMAIN:-100}",
               --log-level, "${GUST_LOG_LEVEL:-info}"]
     volumes:
+      - ${GUST_KEYSTORE:-../build/keystore}:/etc/gust/keystore:ro
       - ../config/frontend.yaml:/opt/gust/config/frontend.yaml:ro
       - ../config/dds:/opt/gust/config/dds:ro
     healthcheck:
@@ -96,6 +108,7 @@ services:
               --vehicle, "${GUST_VEHICLE:-uav1}", --domain, "${GUST_DOMAIN:-100}",
               --log-level, "${GUST_LOG_LEVEL:-info}"]
     volumes:
+      - ${GUST_KEYSTORE:-../build/keystore}:/etc/gust/keystore:ro
       - ../config/corridor.yaml:/opt/gust/config/corridor.yaml:ro
       - ../config/dds:/opt/gust/config/dds:ro
     healthcheck:
@@ -110,6 +123,7 @@ services:
               --vehicle, "${GUST_VEHICLE:-uav1}", --domain, "${GUST_DOMAIN:-100}",
               --log-level, "${GUST_LOG_LEVEL:-info}"]
     volumes:
+      - ${GUST_KEYSTORE:-../build/keystore}:/etc/gust/keystore:ro
       - ../config/nmpc.yaml:/opt/gust/config/nmpc.yaml:ro
       - ../config/dds:/opt/gust/config/dds:ro
     healthcheck:
@@ -126,6 +140,7 @@ services:
               --vehicle, "${GUST_VEHICLE:-uav1}", --domain, "${GUST_DOMAIN:-100}",
               --log-level, "${GUST_LOG_LEVEL:-info}"]
     volumes:
+      - ${GUST_KEYSTORE:-../build/keystore}:/etc/gust/keystore:ro
       - ../config/dds:/opt/gust/config/dds:ro
       - bags:/var/lib/gust/bags
     healthcheck:
@@ -148,6 +163,7 @@ services:
               --vehicle, "${GUST_VEHICLE:-uav1}", --domain, "${GUST_DOMAIN:-100}",
               --log-level, "${GUST_LOG_LEVEL:-info}"]
     volumes:
+      - ${GUST_KEYSTORE:-../build/keystore}:/etc/gust/keystore:ro
       - ../config/scenarios:/opt/gust/config/scenarios:ro
       - ../config/dds:/opt/gust/config/dds:ro
     healthcheck:
@@ -165,6 +181,7 @@ services:
               --log-level, "${GUST_LOG_LEVEL:-info}",
               pub, goal, "${GUST_GOAL}", --wait, "15", --keep]
     volumes:
+      - ${GUST_KEYSTORE:-../build/keystore}:/etc/gust/keystore:ro
       - ../config/dds:/opt/gust/config/dds:ro
     healthcheck:
       <<: *gust-healthcheck-timing

@@ -11,8 +11,11 @@ target_link_libraries(gust_core PUBLIC Eigen3::Eigen spdlog::spdlog PRIVATE yaml
 
 if(GUST_WITH_DDS)
   # gust_dds: the DdsBus on Fast DDS, and the shared app scaffolding (CLI, signals).
-  add_library(gust_dds src/dds_bus.cpp src/app.cpp)
+  # OpenSSL (libssl-dev, which libfastrtps-dev depends on): the DDS-Security keystore
+  # checks before Fast DDS loads it (dds_security.cpp).
+  find_package(OpenSSL REQUIRED)
+  add_library(gust_dds src/dds_bus.cpp src/dds_security.cpp src/app.cpp)
   target_link_libraries(gust_dds PUBLIC gust_core fastrtps fastcdr CLI11::CLI11 Threads::Threads
-    PRIVATE gust_warnings)
+    PRIVATE OpenSSL::Crypto gust_warnings)
   target_compile_definitions(gust_dds PRIVATE GUST_VERSION_STRING="${GUST_VERSION_STRING}")
 endif()

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -132,7 +133,7 @@ TEST(ComposeFile, EveryServiceRunsABuiltAppOnExistingConfig) {
       ASSERT_NE(app, apps.end()) << s.command[0] << " is not an app target of this build";
       EXPECT_TRUE(is_file(app->second)) << app->second;
       for (const gust::deploy::Mount& m : s.mounts) {
-        if (!m.bind) continue;
+        if (!m.bind || m.target == "/etc/gust/keystore") continue;  // the keystore: below
         EXPECT_TRUE(is_file(m.source) || is_dir(m.source)) << "bind mount source " << m.source << " does not exist";
         EXPECT_EQ(m.source.rfind(kSource + "/config", 0), 0u) << m.source << ": only config/ is mounted";
       }
@@ -168,6 +169,34 @@ TEST(ComposeFile, EveryServiceRunsABuiltAppOnExistingConfig) {
       }
     }
   }
+}
+
+// DDS-Security: every service mounts GUST_KEYSTORE read-only at /etc/gust/keystore and
+// takes GUST_SECURITY_DIR from the environment: off by default, on for every process at once.
+TEST(ComposeFile, EveryServiceHasTheKeystoreAndTheSecuritySwitch) {
+  const auto vars = gust::deploy::read_env_file(kSource + "/docker/.env");
+  EXPECT_EQ(vars.at("GUST_SECURITY_DIR"), "") << "security is off unless asked for";
+  EXPECT_EQ(vars.at("GUST_KEYSTORE"), "../build/keystore") << "scripts/security build/keystore: outside the sources";
+  for (const bool on : {false, true}) {
+    gust::deploy::Variables overrides = {{"GUST_KEYSTORE", "/srv/gust-keys"}};
+    if (on) overrides["GUST_SECURITY_DIR"] = "/etc/gust/keystore";
+    for (const ComposeService& s : gust::deploy::load_compose(kCompose, overrides)) {
+      SCOPED_TRACE("service " + s.name + (on ? ", security on" : ", security off"));
+      ASSERT_EQ(s.environment.count("GUST_SECURITY_DIR"), 1u);
+      EXPECT_EQ(s.environment.at("GUST_SECURITY_DIR"), on ? "/etc/gust/keystore" : "");
+      EXPECT_EQ(gust::deploy::host_path(s, "/etc/gust/keystore/nmpc/cert.pem"), "/srv/gust-keys/nmpc/cert.pem");
+      EXPECT_EQ(std::find(s.command.begin(), s.command.end(), "--security"), s.command.end())
+          << "the environment is the one switch";
+    }
+  }
+  const std::string text = [] {
+    std::ifstream in(kCompose);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }();
+  EXPECT_NE(text.find("${GUST_KEYSTORE:-../build/keystore}:/etc/gust/keystore:ro"), std::string::npos)
+      << "the keystore is mounted read-only";
 }
 
 TEST(ComposeFile, ServicesAreTheLaunchFilesProcesses) {

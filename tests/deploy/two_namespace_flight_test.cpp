@@ -5,9 +5,15 @@
 // `GUST_DDS_PROFILE=network docker-compose --profile sim up` would on two hosts. The sim
 // must report the goal reached without a collision, the veth must have carried the
 // traffic both ways, and every service's compose healthcheck must pass mid-flight.
+// A capture on the vehicle's veth end (AF_PACKET) looks for known plaintext: the goal's
+// x, y, z as CDR doubles (the goal is published on the vehicle's host, so it crosses to
+// the frontend) and the topic name "uav1/trajectory_setpoint" (discovery). Without
+// security both are on the wire; the same flight with DDS-Security on (the compose
+// file's keystore volume and GUST_SECURITY_DIR, a keystore from scripts/security) must
+// reach the goal with neither in any frame.
 //
 // Needs root (CI runs as root): otherwise it FAILS saying so, it never passes silently.
-// Domain 88.
+// Domains 88 (plain) and 105 (secure, tests/security's range).
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -19,17 +25,19 @@
 #include <set>
 #include <thread>
 
+#include "../security/keystore.hpp"
 #include "compose_file.hpp"
 #include "netns.hpp"
+#include "packet_capture.hpp"
 
 namespace {
 
 using gust::deploy::ComposeService;
 using gust::deploy::NetnsPair;
+using gust::deploy::PacketCapture;
 using gust::testing::ChildProcess;
 
 const std::string kSource = GUST_SOURCE_DIR;
-constexpr int kDomain = 88;
 
 // The last line of a process's output that is a JSON object (the sim's --json summary).
 std::string json_summary(const std::string& output) {
@@ -60,17 +68,28 @@ struct Running {
   std::unique_ptr<ChildProcess> process;
 };
 
-TEST(TwoNamespaceFlight, ComposeServicesOnTwoHostsReachTheGoal) {
+// What crossed the vehicle's veth end: frames with the goal's CDR and with the topic name.
+struct Plaintext {
+  long long goal_frames = 0;
+  long long topic_name_frames = 0;
+  long long frames = 0;
+};
+
+// The flight on DDS domain `domain`, with DDS-Security when `keystore` is a folder.
+void fly_on_two_hosts(int domain, const std::string& keystore, const std::string& work, Plaintext* seen) {
   const std::string why = NetnsPair::unavailable_reason();
   if (!why.empty()) FAIL() << "the two-namespace flight cannot run on this machine: " << why;
   NetnsPair::remove_leftovers();
 
   // Logs (and the named volumes) next to the test binary, kept for a look after a failure.
-  const std::string work = "deploy_flight";
   mkdir(work.c_str(), 0755);
-  const auto services = gust::deploy::load_compose(
-      kSource + "/docker/compose.yaml",
-      {{"GUST_DOMAIN", std::to_string(kDomain)}, {"GUST_DDS_PROFILE", "network"}, {"GUST_LOG_LEVEL", "info"}});
+  gust::deploy::Variables vars = {
+      {"GUST_DOMAIN", std::to_string(domain)}, {"GUST_DDS_PROFILE", "network"}, {"GUST_LOG_LEVEL", "info"}};
+  if (!keystore.empty()) {
+    vars["GUST_KEYSTORE"] = keystore;
+    vars["GUST_SECURITY_DIR"] = "/etc/gust/keystore";
+  }
+  const auto services = gust::deploy::load_compose(kSource + "/docker/compose.yaml", vars);
   auto service = [&](const std::string& name) -> const ComposeService& {
     for (const auto& s : services)
       if (s.name == name) return s;
@@ -94,10 +113,22 @@ TEST(TwoNamespaceFlight, ComposeServicesOnTwoHostsReachTheGoal) {
       gust::deploy::host_path(service("sim"), service("sim").environment.at("FASTRTPS_DEFAULT_PROFILES_FILE"));
   ASSERT_EQ(profile, kSource + "/config/dds/network.xml");
   setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
+  // The compose file's GUST_SECURITY_DIR, through the service's keystore mount.
+  const std::string security = service("sim").environment.at("GUST_SECURITY_DIR");
+  if (keystore.empty()) {
+    ASSERT_EQ(security, "") << "security is off by default";
+    unsetenv("GUST_SECURITY_DIR");
+  } else {
+    ASSERT_EQ(gust::deploy::host_path(service("sim"), security), keystore);
+    setenv("GUST_SECURITY_DIR", keystore.c_str(), 1);
+  }
 
-  NetnsPair net(kDomain);
+  NetnsPair net(domain);
   std::cout << "namespaces " << net.a() << " (" << net.address_a() << ") and " << net.b() << " ("
             << net.address_b() << ")\n";
+  // docker/.env's goal {x: 18, y: 0, z: 1.2}: three consecutive CDR doubles.
+  PacketCapture capture(net.a(), net.a(),
+                        {gust::deploy::cdr_doubles({18.0, 0.0, 1.2}), "uav1/trajectory_setpoint"});
 
   std::vector<Running> running;
   auto start = [&](const std::string& name, const std::string& ns) {
@@ -115,13 +146,15 @@ TEST(TwoNamespaceFlight, ComposeServicesOnTwoHostsReachTheGoal) {
     return r + "\n(full logs in " + work + "/)";
   };
 
-  // The vehicle: sensors, estimator, map. The other host: planning and control, the goal.
+  // The vehicle: sensors, estimator, map, and the mission's goal (so the goal crosses the
+  // veth to the frontend). The other host: planning and control.
   for (const std::string name : {"mapping", "force_estimator"}) start(name, net.a());
   for (const std::string name : {"frontend", "corridor", "nmpc"}) start(name, net.b());
-  std::this_thread::sleep_for(std::chrono::seconds(2));  // components' readers up first
+  // Components' readers up first (with security: authenticated with each other too).
+  std::this_thread::sleep_for(std::chrono::seconds(keystore.empty() ? 2 : 4));
   const auto t0 = std::chrono::steady_clock::now();
   ChildProcess* sim = start("sim", net.a());
-  start("goal", net.b());
+  start("goal", net.a());
 
   // Mid-flight, every running service's compose healthcheck in its namespace.
   std::this_thread::sleep_for(std::chrono::seconds(5));
@@ -177,6 +210,34 @@ TEST(TwoNamespaceFlight, ComposeServicesOnTwoHostsReachTheGoal) {
     if (p.process.get() == sim) continue;
     EXPECT_EQ(p.process->stop(), 0) << p.name << "\n" << tail(p.process->output(), 5);
   }
+  capture.stop();
+  seen->goal_frames = capture.hits(0);
+  seen->topic_name_frames = capture.hits(1);
+  seen->frames = capture.frames();
+  std::cout << "captured on " << net.a() << ": " << capture.frames() << " frames, " << capture.bytes()
+            << " B; with the goal's CDR: " << seen->goal_frames << ", with 'uav1/trajectory_setpoint': "
+            << seen->topic_name_frames << "\n";
+  for (const auto& p : running)
+    EXPECT_EQ(p.process->output().find("SECURITY Error"), std::string::npos) << p.name << report();
+}
+
+TEST(TwoNamespaceFlight, ComposeServicesOnTwoHostsReachTheGoal) {
+  Plaintext seen;
+  fly_on_two_hosts(88, "", "deploy_flight", &seen);
+  if (HasFatalFailure()) return;
+  // The capture works: without security the payload and the names are plain on the wire.
+  EXPECT_GT(seen.goal_frames, 0) << "the goal never crossed the veth in plaintext";
+  EXPECT_GT(seen.topic_name_frames, 0) << "discovery never named trajectory_setpoint in plaintext";
+}
+
+TEST(TwoNamespaceFlight, WithSecurityTheFlightReachesTheGoalAndTheVethCarriesNoPlaintext) {
+  const std::string keystore = gust::testing::make_keystore("deploy_secure_keystore");
+  Plaintext seen;
+  fly_on_two_hosts(105, keystore, "deploy_secure_flight", &seen);
+  if (HasFatalFailure()) return;
+  EXPECT_GT(seen.frames, 1000) << "the capture saw too little";
+  EXPECT_EQ(seen.goal_frames, 0) << "the goal crossed the veth in plaintext";
+  EXPECT_EQ(seen.topic_name_frames, 0) << "discovery named trajectory_setpoint in plaintext";
 }
 
 // The namespaces are gone once the test object is: also after a failure inside.

@@ -259,6 +259,35 @@ TEST_F(Specs, MissingAppsCommandsAndProfilesNameTheProcess) {
                "process 'c': command " + (dir_ / "scripts" / "none").string() + " is not executable");
   expect_error("name: t\ndds_profile: config/missing.xml\nprocesses:\n  - {name: s, app: gust_sim}\n",
                "dds_profile " + (dir_ / "config" / "missing.xml").string() + " does not exist");
+  expect_error("name: t\nsecurity: build/no-keystore\nprocesses:\n  - {name: s, app: gust_sim}\n",
+               "security " + (dir_ / "build" / "no-keystore").string() + " is not a directory");
+}
+
+TEST_F(Specs, TheSecurityFolderGoesWithTheDdsArgumentsToEveryAppAndTheFlagReplacesIt) {
+  std::filesystem::create_directories(dir_ / "keys");
+  std::filesystem::create_directories(dir_ / "other");
+  const LaunchConfig c = load_launch_string(R"(
+name: t
+security: keys
+processes:
+  - {name: sim, app: gust_sim}
+  - {name: goal, app: gust_topic, args: [pub, goal, '{x: 1}'], dds_args: prepend}
+  - {name: shell, command: /bin/sh, args: [-c, 'echo hi']}
+)",
+                                            "t.yaml");
+  auto o = options();
+  const std::string apps = (dir_ / "apps").string();
+  const std::string keys = (dir_ / "keys").string();
+  auto specs = gust::launch::make_process_specs(c, o);
+  ASSERT_EQ(specs.size(), 3u);
+  EXPECT_EQ(specs[0].argv, (std::vector<std::string>{apps + "/gust_sim", "--domain", "0", "--security", keys}));
+  EXPECT_EQ(specs[1].argv, (std::vector<std::string>{apps + "/gust_topic", "--domain", "0", "--security", keys, "pub",
+                                                     "goal", "{x: 1}"}));
+  EXPECT_EQ(specs[2].argv, (std::vector<std::string>{"/bin/sh", "-c", "echo hi"})) << "commands get no DDS arguments";
+  o.security = (dir_ / "other").string();
+  EXPECT_EQ(gust::launch::make_process_specs(c, o)[0].argv.back(), (dir_ / "other").string());
+  o.security = "";
+  EXPECT_EQ(gust::launch::make_process_specs(c, o)[0].argv.size(), 3u) << "--security '' turns it off";
 }
 
 }  // namespace

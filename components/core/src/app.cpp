@@ -44,6 +44,12 @@ void add_common_options(CLI::App& app, AppOptions* o, bool with_config) {
       ->check(CLI::ExistingFile);
   app.add_option("--log-level", o->log_level, "trace, debug, info, warn, error, critical, off")
       ->capture_default_str();
+  app.add_option("--security", o->security,
+                 "DDS-Security keystore folder written by scripts/security (docs/security.md); "
+                 "default: $GUST_SECURITY_DIR, none: security off")
+      ->envname("GUST_SECURITY_DIR");
+  app.add_option("--identity", o->identity,
+                 "DDS-Security identity in the keystore (default: the app's name; gust_topic: mission)");
   app.set_version_flag("--version", std::string(app.get_name()) + " " + version_string());
 }
 
@@ -53,7 +59,17 @@ DdsBusOptions make_dds_options(const AppOptions& o, const std::string& participa
   d.vehicle = o.vehicle;
   d.profile_file = o.dds_profile;
   d.participant_name = participant_name + "@" + o.vehicle;
+  if (!o.identity.empty() && o.security.empty())
+    throw ConfigError("--identity " + o.identity + " needs --security DIR (or GUST_SECURITY_DIR)");
+  d.security_dir = o.security;
+  if (!o.security.empty()) d.security_identity = o.identity.empty() ? default_identity(participant_name) : o.identity;
   return d;
+}
+
+std::string default_identity(const std::string& app_name) {
+  if (app_name == "gust_topic") return "mission";
+  const std::string prefix = "gust_";
+  return app_name.rfind(prefix, 0) == 0 ? app_name.substr(prefix.size()) : app_name;
 }
 
 const std::atomic<bool>& install_stop_signals() {

@@ -4,6 +4,7 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -15,6 +16,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
@@ -75,6 +77,58 @@ void apply_ownership(const MessageType& type, Qos* q) {
   if (type.ownership_deadline > 0)
     q->deadline().period = eprosima::fastrtps::Duration_t(static_cast<int32_t>(type.ownership_deadline / kNsPerSec),
                                                           static_cast<uint32_t>(type.ownership_deadline % kNsPerSec));
+}
+
+// Collects the Fast DDS errors logged while a secure participant is created: Fast DDS
+// only logs why it refused a keystore and returns a null participant.
+class SecurityErrorCollector final : public dds::LogConsumer {
+ public:
+  static SecurityErrorCollector& instance() {
+    static SecurityErrorCollector* collector = [] {
+      auto owned = std::make_unique<SecurityErrorCollector>();
+      SecurityErrorCollector* raw = owned.get();
+      dds::Log::RegisterConsumer(std::move(owned));  // Fast DDS owns it until exit
+      return raw;
+    }();
+    return *collector;
+  }
+  void Consume(const dds::Log::Entry& e) override {
+    if (e.kind != dds::Log::Kind::Error) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (collecting_ && errors_.size() < 8) errors_.push_back(e.message);
+  }
+  void start() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    errors_.clear();
+    collecting_ = true;
+  }
+  std::vector<std::string> stop() {
+    dds::Log::Flush();
+    std::lock_guard<std::mutex> lock(mutex_);
+    collecting_ = false;
+    return std::move(errors_);
+  }
+
+ private:
+  std::mutex mutex_;
+  bool collecting_ = false;
+  std::vector<std::string> errors_;
+};
+
+// The builtin plugins' properties on the participant QoS (Fast DDS 2.9 names).
+void add_security_properties(const DdsBusOptions& o, dds::DomainParticipantQos* pq) {
+  const KeystoreFiles f = keystore_files(o.security_dir, o.security_identity);
+  const auto uri = [](const std::string& file) { return "file://" + std::filesystem::absolute(file).string(); };
+  auto& props = pq->properties().properties();
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(f.ca));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.certificate));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(f.private_key));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(f.ca));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
 }  // namespace
@@ -223,8 +277,27 @@ DdsBus::DdsBus(const DdsBusOptions& options)
   if (factory->get_participant_qos_from_profile("gust_participant", pq) != ReturnCode_t::RETCODE_OK)
     factory->get_default_participant_qos(pq);
   pq.name(options.participant_name);
+  const bool secure = !options.security_dir.empty();
+  if (secure) {
+    if (options.security_identity.empty())
+      throw SecurityError("DDS-Security: no identity given for the keystore " + options.security_dir);
+    check_keystore(options.security_dir, options.security_identity);
+    add_security_properties(options, &pq);
+    SecurityErrorCollector::instance().start();
+  }
   impl_->participant = factory->create_participant(options.domain_id, pq, impl_.get(),
                                                    dds::StatusMask::none());
+  if (secure) {
+    const auto errors = SecurityErrorCollector::instance().stop();
+    if (!impl_->participant) {
+      std::string why;
+      for (const auto& e : errors) why += (why.empty() ? "" : "; ") + e;
+      throw SecurityError("DDS-Security refused the keystore of identity '" + options.security_identity +
+                          "' in " + options.security_dir + " (a tampered or foreign-signed permissions or " +
+                          "governance file, an expired certificate or a key not of the certificate): " +
+                          (why.empty() ? "Fast DDS gave no reason" : why));
+    }
+  }
   if (!impl_->participant)
     throw std::runtime_error("DDS participant creation failed on domain " +
                              std::to_string(options.domain_id) + " (see Fast DDS log above)");
@@ -258,6 +331,12 @@ void DdsBus::timer(TimeNs period, std::function<void()> handler) {
   impl_->timers.push_back(Impl::TimerEntry{steady_ns() + period, period, std::move(handler)});
 }
 
+std::string DdsBus::denied_by_permissions(const std::string& action) const {
+  return " (DDS-Security is on: the usual cause is that identity '" + options_.security_identity +
+         "' is not permitted to " + action + " it, see " +
+         (std::filesystem::path(options_.security_dir) / options_.security_identity / "permissions.xml").string() + ")";
+}
+
 std::unique_ptr<ErasedPublisher> DdsBus::advertise_untyped(const TopicSpec& spec) {
   dds::Topic* t = impl_->topic_for(spec);
   dds::DataWriterQos q = impl_->writer_base;
@@ -266,6 +345,8 @@ std::unique_ptr<ErasedPublisher> DdsBus::advertise_untyped(const TopicSpec& spec
   if (spec.type->ownership == Ownership::kExclusive)
     q.ownership_strength().value = static_cast<uint32_t>(std::max<int32_t>(spec.ownership_strength, 0));
   dds::DataWriter* w = impl_->publisher->create_datawriter(t, q);
+  if (!w && !options_.security_dir.empty())
+    throw SecurityError("DdsBus: cannot create writer on '" + spec.name + "'" + denied_by_permissions("publish"));
   if (!w) throw std::runtime_error("DdsBus: cannot create writer on '" + spec.name + "'");
   return std::make_unique<Impl::Writer>(w);
 }
@@ -280,6 +361,8 @@ void DdsBus::subscribe_untyped(const TopicSpec& spec, ErasedHandler handler) {
   apply_class(spec.qos, &q);
   apply_ownership(*spec.type, &q);
   r->reader = impl_->subscriber->create_datareader(t, q, r.get(), dds::StatusMask::data_available());
+  if (!r->reader && !options_.security_dir.empty())
+    throw SecurityError("DdsBus: cannot create reader on '" + spec.name + "'" + denied_by_permissions("subscribe to"));
   if (!r->reader) throw std::runtime_error("DdsBus: cannot create reader on '" + spec.name + "'");
   impl_->readers.push_back(std::move(r));
 }

@@ -159,6 +159,7 @@ LaunchConfig LaunchConfig::load(const ConfigNode& root) {
   c.name = root.required<std::string>("name");
   c.domain = root.get<int>("domain", c.domain, in_range(0, 232));
   c.dds_profile = root.get<std::string>("dds_profile", c.dds_profile);
+  c.security = root.get<std::string>("security", c.security);
   c.stop_timeout_s = root.get<double>("stop_timeout_s", c.stop_timeout_s, non_negative());
   if (!root.has("processes")) root.fail("processes", "required key is missing (the list of processes to start)");
   for (const ConfigNode& n : root.list("processes")) {
@@ -226,6 +227,15 @@ std::vector<ProcessSpec> make_process_specs(const LaunchConfig& config, const Re
   if (!profile.empty()) {
     dds.push_back("--dds-profile");
     dds.push_back(profile);
+  }
+  const std::string security = options.security.value_or(config.security);
+  if (!security.empty()) {
+    const fs::path p = fs::path(security).is_absolute() ? fs::path(security) : root / security;
+    if (!fs::is_directory(p))
+      throw ConfigError(config.name + ": security " + p.string() +
+                        " is not a directory (write the keystore with scripts/security DIR)");
+    dds.push_back("--security");
+    dds.push_back(p.lexically_normal().string());
   }
 
   std::vector<ProcessSpec> specs;

@@ -22,6 +22,8 @@ struct AppOptions {
   int domain = 0;                // --domain ID
   std::string dds_profile;       // --dds-profile FILE (else FASTRTPS_DEFAULT_PROFILES_FILE)
   std::string log_level = "info";
+  std::string security;          // --security DIR (else $GUST_SECURITY_DIR): DDS-Security keystore
+  std::string identity;          // --identity NAME: its identity (default: the app's, see below)
 };
 
 const char* version_string();
@@ -31,10 +33,16 @@ const char* version_string();
 //   if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 
-// --config, --vehicle, --domain, --dds-profile, --log-level, --version.
+// --config, --vehicle, --domain, --dds-profile, --log-level, --security, --identity, --version.
 void add_common_options(CLI::App& app, AppOptions* options, bool with_config = true);
 
+// The bus options of app `participant_name` ("gust_nmpc"). With --security the
+// identity is --identity or the app's name without "gust_" (gust_topic: "mission");
+// --identity without --security throws ConfigError (exit 2 in run_main).
 DdsBusOptions make_dds_options(const AppOptions& options, const std::string& participant_name);
+
+// The DDS-Security identity of an app: "gust_nmpc" -> "nmpc", "gust_topic" -> "mission".
+std::string default_identity(const std::string& app_name);
 
 // Installs SIGINT/SIGTERM handlers that set the returned flag (async-signal-safe).
 const std::atomic<bool>& install_stop_signals();

@@ -13,6 +13,15 @@
 // Listener threads only move samples into a queue; spin() is the executor: it runs
 // every handler and timer, in order, on the calling thread. now() is the wall clock
 // (system_clock, ns since the Unix epoch), so stamps are comparable across hosts.
+//
+// DDS-Security (docs/security.md): with `security_dir` set, the participant uses Fast
+// DDS's builtin plugins, PKI-DH authentication, Access-Permissions access control and
+// AES-GCM-GMAC cryptography, with the keystore scripts/security writes (the files:
+// gust/core/dds_security.hpp). The keystore is checked first (check_keystore), and a
+// participant Fast DDS still refuses is reported with Fast DDS's errors: both throw
+// SecurityError (a ConfigError: the apps exit 2) naming the file and the problem.
+// Writers and readers the permissions do not allow fail to be created (runtime_error
+// naming the topic and the identity).
 #pragma once
 
 #include <atomic>
@@ -25,6 +34,7 @@
 #include <vector>
 
 #include "gust/core/bus.hpp"
+#include "gust/core/dds_security.hpp"
 
 namespace gust {
 
@@ -33,7 +43,10 @@ struct DdsBusOptions {
   std::string vehicle = "uav1";      // topic namespace
   std::string profile_file;          // XML profiles file; "" -> FASTRTPS_DEFAULT_PROFILES_FILE
   std::string participant_name = "gust";
+  std::string security_dir;          // DDS-Security keystore; "" -> security off
+  std::string security_identity;     // the identity folder in security_dir (required with it)
 };
+
 
 struct DiscoveredTopic {
   std::string name;
@@ -68,6 +81,8 @@ class DdsBus final : public Bus {
   struct Impl;
 
  private:
+  std::string denied_by_permissions(const std::string& action) const;
+
   DdsBusOptions options_;
   std::unique_ptr<Impl> impl_;
 };

@@ -4,6 +4,8 @@
 //   name: demo                       # required
 //   domain: 100                      # DDS domain id given to every app (default 0)
 //   dds_profile: config/dds/local.xml  # Fast DDS profiles given to every app (default none)
+//   security: build/keystore         # DDS-Security keystore (scripts/security) given to every
+//                                    # app as --security DIR (default none: security off)
 //   stop_timeout_s: 5                # SIGINT, then SIGKILL after this long
 //   processes:
 //     - name: mapping                # required: [A-Za-z0-9_-]+, unique
@@ -11,7 +13,7 @@
 //       command: /bin/sh             # any program (a path relative to the root, or on PATH)
 //       args: [--config, config/mapping.yaml]
 //       dds_args: append             # append | prepend | none: where `--domain D
-//                                    # --dds-profile P` go (default: append for an app,
+//                                    # --dds-profile P [--security DIR]` go (default: append for an app,
 //                                    # none for a command; prepend for apps with subcommands)
 //       restart: on-failure          # never | on-failure | always (default never); an
 //                                    # app exiting with 2 (bad config) is not restarted
@@ -67,6 +69,7 @@ struct LaunchConfig {
   std::string name;
   int domain = 0;
   std::string dds_profile;
+  std::string security;  // keystore folder, "" -> off
   double stop_timeout_s = 5.0;
   std::vector<ProcessConfig> processes;  // in start order, disabled ones included
 
@@ -89,12 +92,13 @@ struct ResolveOptions {
   std::string apps_dir;       // where `app` names are found (the build's apps folder)
   std::string root_dir;       // working directory of every process; relative paths resolve here
   std::optional<int> domain;  // replaces the file's domain
+  std::optional<std::string> security;  // replaces the file's security folder ("" -> off)
 };
 
 // The Supervisor's specs for the enabled processes: `app` resolved to apps_dir/<app>,
 // the DDS arguments placed per dds_args; an app's exit code 2 (bad configuration or
 // command line, the Gust apps' convention) is final: it is never restarted. Throws ConfigError when an app or command is
-// missing or not executable, or the profile file is missing, naming the process.
+// missing or not executable, or the profile file or security folder is missing, naming the process.
 std::vector<ProcessSpec> make_process_specs(const LaunchConfig& config, const ResolveOptions& options);
 
 }  // namespace gust::launch
