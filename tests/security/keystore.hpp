@@ -7,11 +7,15 @@
 #include <stdexcept>
 #include <string>
 
+#include <unistd.h>
+
 namespace gust::testing {
 
 // Runs `scripts/security DIR extra_args` after emptying DIR; returns DIR's absolute path.
+// DIR is `name` plus this process's id: ctest runs each test in its own process, two at
+// once, and two runs of the script into one folder corrupt each other's keystore.
 inline std::string make_keystore(const std::string& name, const std::string& extra_args = "") {
-  const std::string dir = std::filesystem::absolute(name).string();
+  const std::string dir = std::filesystem::absolute(name + "_" + std::to_string(::getpid())).string();
   std::filesystem::remove_all(dir);
   const std::string cmd = std::string(GUST_SOURCE_DIR) + "/scripts/security '" + dir + "' " + extra_args + " > '" +
                           dir + ".log' 2>&1";

@@ -55,10 +55,18 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
 
 class Security : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { keys_ = make_keystore("security_test_keystore"); }
-  static std::string keys_;
+  // A failure to make the keystore fails every test (an exception here would only skip them).
+  static void SetUpTestSuite() {
+    try {
+      keys_ = make_keystore("security_test_keystore");
+    } catch (const std::exception& e) {
+      keystore_error_ = e.what();
+    }
+  }
+  void SetUp() override { ASSERT_TRUE(keystore_error_.empty()) << keystore_error_; }
+  static std::string keys_, keystore_error_;
 };
-std::string Security::keys_;
+std::string Security::keys_, Security::keystore_error_;
 
 TEST_F(Security, AParticipantWithoutACertificateSeesNoDataAndItsGoalNeverReachesTheFrontend) {
   // The frontend's identity listens for goals; an eavesdropper without a certificate too.
