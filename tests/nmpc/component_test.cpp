@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <array>
 #include <limits>
 
@@ -452,13 +453,22 @@ TEST(NmpcComponent, OdometryLostMidFlightStopsAlongTheLastPrediction) {
   EXPECT_EQ(loop.statuses.samples.back().reason(), "no fresh odometry");
 }
 
-TEST(NmpcComponent, ReplanRequestWhenTheReferenceIsOutOfReach) {
-  // A reference 3 m away that starts now: the prediction cannot get within 1 m of it.
+// A vehicle standing at (0, 0, 1) (odometry every 10 ms) gets `path` (made at 0.2 s) in
+// the corridor `poly`; the NMPC's last status at 0.4 s and its replan-request counter.
+struct StandingVehicleRun {
+  msg::ReferencePath path;
+  msg::NmpcStatus last;
+  uint64_t replan_requests = 0;
+};
+StandingVehicleRun fly_standing_vehicle(const NmpcComponentConfig& config,
+                                        const std::function<msg::ReferencePath(TimeNs)>& make_path,
+                                        const msg::Polytope& poly) {
   LockstepBus bus;
-  NmpcComponent nmpc(bus, NmpcComponentConfig{});
+  NmpcComponent nmpc(bus, config);
   Recorder<msg::NmpcStatus> statuses(bus, "nmpc_status");
   auto odom_pub = bus.advertise<msg::Odometry>("odometry");
   auto path_pub = bus.advertise<msg::ReferencePath>("reference_path");
+  auto corridor_pub = bus.advertise<msg::Corridor>("corridor");
   bus.timer(10 * kNsPerMs, [&] {
     msg::Odometry o;
     o.header(msgs::make_header(bus.now(), 0, "world"));
@@ -468,48 +478,41 @@ TEST(NmpcComponent, ReplanRequestWhenTheReferenceIsOutOfReach) {
     odom_pub.publish(o);
   });
   bus.run_until(200 * kNsPerMs);
-  const msg::ReferencePath path = straight_path(9, {3, 0, 1}, {5, 0, 1}, 1.0, 1.0, bus.now());
-  path_pub.publish(path);
-  auto corridor_pub = bus.advertise<msg::Corridor>("corridor");
-  corridor_pub.publish(one_box_corridor(path, box({-1, -1, 0}, {6, 1, 2})));
+  StandingVehicleRun run;
+  run.path = make_path(bus.now());
+  path_pub.publish(run.path);
+  corridor_pub.publish(one_box_corridor(run.path, poly));
   bus.run_until(400 * kNsPerMs);
-  ASSERT_FALSE(statuses.samples.empty());
-  const auto& s = statuses.samples.back();
-  const Eigen::Vector3d ref = path_at(path, s.header().stamp_ns());
+  EXPECT_FALSE(statuses.samples.empty());
+  if (!statuses.samples.empty()) run.last = statuses.samples.back();
+  run.replan_requests = nmpc.counters().replan_requests;
+  return run;
+}
+
+TEST(NmpcComponent, ReplanRequestWhenTheReferenceIsOutOfReach) {
+  // A reference 3 m away that starts now: the prediction cannot get within 1 m of it.
+  const StandingVehicleRun run = fly_standing_vehicle(
+      NmpcComponentConfig{}, [](TimeNs now) { return straight_path(9, {3, 0, 1}, {5, 0, 1}, 1.0, 1.0, now); },
+      box({-1, -1, 0}, {6, 1, 2}));
+  const msg::NmpcStatus& s = run.last;
+  const Eigen::Vector3d ref = path_at(run.path, s.header().stamp_ns());
   EXPECT_EQ(s.path_id(), 9u);
   EXPECT_TRUE(s.replan_request());
   EXPECT_NE(s.reason().find("from the reference at stage"), std::string::npos) << s.reason();
   EXPECT_NEAR(s.tracking_error(), (ref - Eigen::Vector3d(0, 0, 1)).norm(), 1e-9);
   EXPECT_GT(s.tracking_error(), 3.0);
-  EXPECT_GE(nmpc.counters().replan_requests, 1u);
+  EXPECT_GE(run.replan_requests, 1u);
 }
 
-// A reference that runs away at `speed` from a vehicle at rest, with the reachable set
+// A reference that runs away at `speed` from the standing vehicle, with the reachable set
 // at its maximum bound (no force estimate yet): the status of the last cycle.
 msg::NmpcStatus status_with_reference_ahead(double speed, bool covers_tube) {
-  LockstepBus bus;
   NmpcComponentConfig config;
   config.replan_distance_covers_tube = covers_tube;
-  NmpcComponent nmpc(bus, config);
-  Recorder<msg::NmpcStatus> statuses(bus, "nmpc_status");
-  auto odom_pub = bus.advertise<msg::Odometry>("odometry");
-  auto path_pub = bus.advertise<msg::ReferencePath>("reference_path");
-  bus.timer(10 * kNsPerMs, [&] {
-    msg::Odometry o;
-    o.header(msgs::make_header(bus.now(), 0, "world"));
-    o.position(msgs::to_msg(Eigen::Vector3d(0, 0, 1)));
-    o.orientation(msgs::to_msg(Eigen::Quaterniond::Identity()));
-    o.status(msg::ESTIMATE_OK);
-    odom_pub.publish(o);
-  });
-  bus.run_until(200 * kNsPerMs);
-  const msg::ReferencePath path = straight_path(9, {0, 0, 1}, {12, 0, 1}, speed, 20.0, bus.now());
-  path_pub.publish(path);
-  auto corridor_pub = bus.advertise<msg::Corridor>("corridor");
-  corridor_pub.publish(one_box_corridor(path, box({-1, -2, 0}, {13, 2, 2})));
-  bus.run_until(400 * kNsPerMs);
-  EXPECT_FALSE(statuses.samples.empty());
-  return statuses.samples.empty() ? msg::NmpcStatus{} : statuses.samples.back();
+  return fly_standing_vehicle(
+             config, [speed](TimeNs now) { return straight_path(9, {0, 0, 1}, {12, 0, 1}, speed, 20.0, now); },
+             box({-1, -2, 0}, {13, 2, 2}))
+      .last;
 }
 
 TEST(NmpcComponent, ALagTheReachableSetExplainsAsksForNoReplan) {

@@ -9,17 +9,12 @@
 #include <fstream>
 
 #include "gust/record/bag.hpp"
+#include "temp_path.hpp"
 
 namespace gust::record {
 namespace {
 
-std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("gust_bag_test_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  const auto p = dir / name;
-  for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(p.string() + s);
-  return p.string();
-}
+std::string temp_path(const std::string& name) { return testing::temp_path("bag_test", name); }
 
 std::vector<uint8_t> bytes_of(int i) { return {0, 1, 0, 0, static_cast<uint8_t>(i), static_cast<uint8_t>(i >> 8)}; }
 

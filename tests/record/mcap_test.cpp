@@ -12,18 +12,13 @@
 #include <iterator>
 
 #include "gust/record/bag.hpp"
+#include "temp_path.hpp"
 #include "gust/record/mcap.hpp"
 
 namespace gust::record {
 namespace {
 
-std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("gust_mcap_test_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  const auto p = dir / name;
-  for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(p.string() + s);
-  return p.string();
-}
+std::string temp_path(const std::string& name) { return testing::temp_path("mcap_test", name); }
 
 std::vector<uint8_t> file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
