@@ -3,7 +3,10 @@
 // deterministic), spread over --jobs threads; prints a table and, as the last stdout
 // line, a JSON array with one row per (method, force). A scenario with goals is the
 // planning mission (Table II); one with only a `reference:` the tracking mission (Table
-// I: max_path_error_m is the worst distance to the reference while it moves).
+// I: max_path_error_m is the worst distance to the reference while it moves; over the
+// reference's motion window only, the paper's measure, window_control_cost, and
+// window_ideal_cost, what flying the reference exactly in the met force would use,
+// rms_path_error_m and window_s, averaged over the successful trials).
 //   gust_bench --scenario config/scenarios/wind_corridor.yaml
 //       --methods proposed,unaware,unaware+observer --forces '0,2,0;2,1,0' --seeds 20 --jobs 2
 #include <algorithm>
@@ -183,7 +186,7 @@ int main(int argc, char** argv) {
       std::ofstream out(trace_file);
       if (!out) throw gust::ConfigError("--trace: cannot write " + trace_file);
       out << "method,fx,fy,fz,seed,t,x,y,z,vx,vy,vz,ax_cmd,ay_cmd,az_cmd,fx_true,fy_true,fz_true,fx_est,fy_est,"
-             "fz_est,clearance,yaw\n";
+             "fz_est,clearance,yaw,ref_x,ref_y,ref_z\n";
       for (const auto& c : cells)
         for (size_t k = 0; k < c.trials.size(); ++k)
           for (const auto& q : c.trials[k].trace) {
@@ -192,7 +195,8 @@ int main(int argc, char** argv) {
                 << q.t_s;
             for (const Eigen::Vector3d* v : {&q.position, &q.velocity, &q.a_cmd, &q.force_true, &q.force_est})
               out << ',' << v->x() << ',' << v->y() << ',' << v->z();
-            out << ',' << q.clearance_m << ',' << q.yaw_rad << '\n';
+            out << ',' << q.clearance_m << ',' << q.yaw_rad << ',' << q.reference.x() << ',' << q.reference.y() << ','
+                << q.reference.z() << '\n';
           }
       std::fprintf(stderr, "trace: %s\n", trace_file.c_str());
     }
@@ -208,6 +212,9 @@ int main(int argc, char** argv) {
       double time_sum = 0, cost_sum = 0, replans = 0;
       int collisions = 0, replans_max = 0, brakes = 0, unconstrained = 0, fallbacks = 0, nmpc_failures = 0, refused = 0;
       int reduced_tube = 0, violated = 0;
+      // Tracking mission: the paper's window (successful trials, as time and cost).
+      double window_cost = 0, window_ideal = 0, window_s = 0, rms_sq = 0;
+      int windows = 0;
       double clear = std::numeric_limits<double>::infinity(), path_error = 0;
       std::vector<double> ms;
       for (const auto& t : c.trials) {
@@ -215,6 +222,13 @@ int main(int argc, char** argv) {
           ++ok;
           time_sum += t.traj_time_s;
           cost_sum += t.control_cost;
+          if (std::isfinite(t.window_control_cost)) {
+            ++windows;
+            window_cost += t.window_control_cost;
+            window_ideal += t.window_ideal_cost;
+            window_s += t.window_s;
+            rms_sq += t.rms_path_error_m * t.rms_path_error_m;
+          }
         }
         clear = std::min(clear, t.min_clearance_m);
         path_error = std::max(path_error, t.max_path_error_m);
@@ -256,7 +270,12 @@ int main(int argc, char** argv) {
               ",\"refused_forces\":" + std::to_string(refused) +
               ",\"reduced_tube_cycles\":" + std::to_string(reduced_tube) +
               ",\"corridor_violation_cycles\":" + std::to_string(violated) +
-              ",\"nmpc_ms_median\":" + num(median(ms), 3) + "}";
+              ",\"nmpc_ms_median\":" + num(median(ms), 3);
+      if (windows > 0)
+        json += ",\"window_s\":" + num(window_s / windows, 3) + ",\"window_control_cost\":" + num(window_cost / windows, 3) +
+                ",\"window_ideal_cost\":" + num(window_ideal / windows, 3) +
+                ",\"rms_path_error_m\":" + num(std::sqrt(rms_sq / windows), 3);
+      json += "}";
     }
 #ifdef GUST_HAVE_VIZ
     if (!report_dir.empty()) {

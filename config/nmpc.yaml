@@ -1,22 +1,25 @@
 # gust_nmpc: force-resilient NMPC (SQP-RTI, N = 20 fixed). Every key is optional; the
-# values below are the defaults (REFERENCE.md). Costs multiply squared errors.
+# values below are the defaults (nmpc_config.hpp; REFERENCE.md has the released ones).
+# Costs multiply squared errors.
+feed_forward: true         # input / attitude references from the reference acceleration (nmpc_config.hpp)
 model:
   drag: 0.33              # 1/s, k_d: drag acceleration -R diag(kd, kd, 0) R^T v
   ts: 0.05                # s, stage length
-weights:
-  position: 7.0
+weights:                  # 15 / 10: the Table I sweep (nmpc_config.hpp, docs/results.md)
+  position: 15.0
   yaw: 20.0              # the camera looks along the heading (nmpc_config.hpp)
   velocity: 0.0
-  input: 1.0              # or [roll_rate, pitch_rate, yaw_rate, thrust - hover]
-  rate: 80.0              # on u_k - u_{k-1}
-  terminal_position: 12.0
+  attitude: 0.0           # roll / pitch against the reference's (feed_forward)
+  input: 1.0              # or [roll_rate, pitch_rate, yaw_rate, thrust - u_ref]
+  rate: 10.0              # on u_k - u_{k-1} minus the reference's change
+  terminal_position: 25.0
   terminal_yaw: 20.0
   terminal_velocity: 20.0 # only when the path end is inside the horizon
 near_goal:                # replaces `weights` when the path end is inside the horizon
-  position: 12.0
+  position: 15.0
   input: 1.5
-  rate: 80.0
-  terminal_position: 15.0
+  rate: 10.0
+  terminal_position: 25.0
   terminal_velocity: 20.0
 bounds:
   max_euler_rate: 1.5707963267948966   # rad/s (90 deg/s), hard
@@ -61,7 +64,7 @@ component:                # the gust_nmpc process (nmpc_component_config.hpp)
   replan_distance_covers_tube: false # true: only beyond what the stage's reachable set explains (off: less safe, results.md)
   max_consecutive_failures: 2     # more failed solves in a row -> replan request
   replan_odometry_distance: 2.0   # m, odometry vs the previous prediction
-  setpoint_lead_s: 0.15   # s: setpoint acceleration/attitude/thrust this far ahead (attitude lag)
+  setpoint_lead_s: 0.2    # s: setpoint acceleration/attitude/thrust this far ahead (the autopilot's response)
   use_measured_attitude: true    # false: stage-0 roll/pitch = the commanded ones
   cycle_budget_ms: 25.0   # a slower cycle is reported DEGRADED
   use_force_estimate: true  # false: ignore external_force (the force-unaware baseline)

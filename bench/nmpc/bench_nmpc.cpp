@@ -11,7 +11,19 @@
 //                   (QpOptions of the interior point's starting point, for tuning)
 //
 // --dump DIR writes the first M (default 50) RTI QPs to DIR/qp_<scenario>_<cycle>.txt
-// in the format of gust/nmpc/ocp_qp_io.hpp, each with its solution.
+// in the format of gust/nmpc/ocp_qp_io.hpp, each with its solution (the QP that was
+// solved: NmpcSolver::last_qp).
+//
+// Recorded closed-loop QPs (issue 21; --no-recorded skips them, --recorded-dump DIR also
+// writes them as text): whole-stack lockstep trials (gust::closed_loop::run_trial,
+// shipped configs) of Table II (wind_corridor at (0, 2, 0) and (0, 3, 0)) and Table III
+// (gap_crosswind, turbulent_forest, payload_step), seed 1 each: replans, corridor
+// switches, force steps and saturation included. Every 4th QP the NMPC solved is kept and
+// solved again here, alone, by the same OcpQpSolver at the NMPC's tolerance:
+// recorded_qp_ms_median / recorded_qp_iterations_median / recorded_converged_fraction;
+// recorded_rti_ms_p99 is the 99th percentile of the NMPC's whole solve_rti call (reachable
+// set, linearisation, QP, KKT check) over every cycle of those flights, measured in the
+// flight as thread CPU time (NmpcSummary::cpu_ms; the stack shares the machine).
 // Last stdout line: one JSON object (times in ms). rti_call_cpu_ms / sqp_converged_cpu_ms:
 // thread CPU time of the whole solve_rti / solve_converged call (robust to preemption).
 #include <algorithm>
@@ -22,11 +34,16 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <optional>
 #include <random>
 #include <ctime>
 #include <string>
 #include <vector>
 
+#ifdef GUST_HAVE_CLOSED_LOOP
+#include "gust/closed_loop/trial.hpp"
+#endif
 #include "gust/nmpc/nmpc_solver.hpp"
 #include "gust/nmpc/ocp_qp_io.hpp"
 
@@ -62,13 +79,77 @@ double percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
+struct RecordedQps {
+  std::vector<std::unique_ptr<NmpcQp>> qps;
+  std::vector<double> rti_ms;  // every cycle's solve_rti CPU time, from the flights
+  std::vector<double> qp_ms, qp_iterations;
+  int converged = 0;
+  int flights = 0, failed_flights = 0;
+};
+
+#ifdef GUST_HAVE_CLOSED_LOOP
+// The closed-loop flights whose QPs are recorded (file comment).
+void record_flights(const std::string& dump_dir, RecordedQps* out) {
+  struct Flight {
+    const char* scenario;
+    std::optional<Eigen::Vector3d> force;
+  };
+  const Flight flights[] = {{"wind_corridor", Eigen::Vector3d(0, 2, 0)},
+                            {"wind_corridor", Eigen::Vector3d(0, 3, 0)},
+                            {"gap_crosswind", std::nullopt},
+                            {"turbulent_forest", std::nullopt},
+                            {"payload_step", std::nullopt}};
+  const std::string root = GUST_SOURCE_DIR;
+  int n = 0;
+  for (const Flight& f : flights) {
+    gust::closed_loop::TrialSpec spec;
+    spec.scenario_file = root + "/config/scenarios/" + f.scenario + ".yaml";
+    spec.config_dir = root + "/config";
+    spec.zone_force = f.force;
+    spec.seed = 1;
+    spec.trace_period_s = 0;
+    int cycle = 0;
+    spec.on_nmpc_qp = [&](const NmpcQp& qp, const NmpcQpSolution& sol, const NmpcSummary& s) {
+      out->rti_ms.push_back(s.cpu_ms);
+      if (cycle++ % 4 != 0 || s.termination == NmpcTermination::kInvalidInput) return;
+      out->qps.push_back(std::make_unique<NmpcQp>(qp));
+      if (!dump_dir.empty()) {
+        std::ofstream file(dump_dir + "/recorded_" + std::to_string(n++) + ".txt");
+        write_ocp_qp(file, qp, &sol);
+      }
+    };
+    std::fprintf(stderr, "recording the NMPC's QPs: %s%s\n", f.scenario,
+                 f.force ? (" at (" + std::to_string(f.force->y()) + " m/s^2 along y)").c_str() : "");
+    const gust::closed_loop::TrialResult r = gust::closed_loop::run_trial(spec);
+    ++out->flights;
+    if (!r.success) ++out->failed_flights;
+  }
+}
+#else
+void record_flights(const std::string&, RecordedQps*) {
+  std::fprintf(stderr, "recorded QPs: not built (needs every component for gust_closed_loop)\n");
+}
+#endif
+
+void solve_recorded(const QpOptions& options, RecordedQps* rec) {
+  NmpcQpSolver solver(options);
+  auto sol = std::make_unique<NmpcQpSolution>();
+  for (const auto& qp : rec->qps) {
+    const double c0 = thread_cpu_ms();
+    const QpSummary s = solver.solve(*qp, sol.get());
+    rec->qp_ms.push_back(thread_cpu_ms() - c0);
+    rec->qp_iterations.push_back(s.iterations);
+    if (s.termination == QpTermination::kConverged) ++rec->converged;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int scenarios = 10, cycles = 100, dump_max = 50;
   unsigned seed = 1;
-  std::string dump_dir;
-  bool verbose = false;
+  std::string dump_dir, recorded_dump;
+  bool verbose = false, recorded = true;
   double qp_initial_mu = -1, qp_initial_slack = -1, qp_soft_fraction = -1;  // < 0: default
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -85,17 +166,21 @@ int main(int argc, char** argv) {
     else if (a == "--dump") dump_dir = next();
     else if (a == "--dump-max") dump_max = std::stoi(next());
     else if (a == "--verbose") verbose = true;
+    else if (a == "--no-recorded") recorded = false;
+    else if (a == "--recorded-dump") recorded_dump = next();
     else if (a == "--qp-initial-mu") qp_initial_mu = std::stod(next());
     else if (a == "--qp-initial-slack") qp_initial_slack = std::stod(next());
     else if (a == "--qp-soft-fraction") qp_soft_fraction = std::stod(next());
     else {
       std::fprintf(stderr, "usage: gust_bench_nmpc [--scenarios S] [--cycles C] [--seed X] "
                            "[--dump DIR] [--dump-max M] [--verbose] [--qp-initial-mu X]\n"
-                           "       [--qp-initial-slack X] [--qp-soft-fraction X]\n");
+                           "       [--qp-initial-slack X] [--qp-soft-fraction X] [--no-recorded]\n"
+                           "       [--recorded-dump DIR]\n");
       return 2;
     }
   }
   if (!dump_dir.empty()) std::filesystem::create_directories(dump_dir);
+  if (!recorded_dump.empty()) std::filesystem::create_directories(recorded_dump);
 
   NmpcConfig config;
   if (qp_initial_mu > 0) config.qp.initial_mu = qp_initial_mu;
@@ -200,6 +285,23 @@ int main(int argc, char** argv) {
       for (int i = 0; i < 10; ++i) x = rk4_step(fine, x, applied, nominal + unmodelled);
     }
   }
+  RecordedQps rec;
+  if (recorded) {
+    record_flights(recorded_dump, &rec);
+    solve_recorded(config.qp, &rec);
+  }
+  std::string recorded_json;
+  if (recorded) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  ", \"recorded_qp_ms_median\": %.4f, \"recorded_qp_iterations_median\": %.1f, "
+                  "\"recorded_rti_ms_p99\": %.4f, \"recorded_converged_fraction\": %.4f, \"recorded_qps\": %zu, "
+                  "\"recorded_flights\": %d, \"recorded_failed_flights\": %d",
+                  percentile(rec.qp_ms, 0.5), percentile(rec.qp_iterations, 0.5), percentile(rec.rti_ms, 0.99),
+                  rec.qps.empty() ? 0.0 : static_cast<double>(rec.converged) / static_cast<double>(rec.qps.size()),
+                  rec.qps.size(), rec.flights, rec.failed_flights);
+    recorded_json = buf;
+  }
   std::printf(
       "{\"rti_ms_median\": %.4f, \"rti_ms_p99\": %.4f, \"cycle_ms_median\": %.4f, "
       "\"cycle_ms_p99\": %.4f, \"frs_ms_median\": %.4f, \"qp_ms_median\": %.4f, "
@@ -207,13 +309,13 @@ int main(int argc, char** argv) {
       "\"sqp_converged_iterations_median\": %.1f, \"sqp_converged_qp_iterations_median\": %.1f, "
       "\"sqp_converged_fraction\": %.3f, \"rti_call_cpu_ms_median\": %.4f, "
       "\"sqp_converged_cpu_ms_median\": %.4f, \"max_violation_m\": %.4f, \"rti_unusable\": %d, "
-      "\"samples\": %zu, \"halfspaces_per_stage\": 16, \"horizon\": %d}\n",
+      "\"samples\": %zu, \"halfspaces_per_stage\": 16, \"horizon\": %d%s}\n",
       percentile(rti_ms, 0.5), percentile(rti_ms, 0.99), percentile(cycle_ms, 0.5),
       percentile(cycle_ms, 0.99), percentile(frs_ms, 0.5), percentile(qp_ms, 0.5),
       percentile(qp_it, 0.5), percentile(conv_ms, 0.5), percentile(sqp_it, 0.5),
       percentile(conv_qp_it, 0.5),
       conv_calls ? static_cast<double>(converged) / conv_calls : 0.0,
       percentile(call_cpu_ms, 0.5), percentile(conv_cpu_ms, 0.5), worst_violation,
-      rti_unusable, rti_ms.size(), kN);
+      rti_unusable, rti_ms.size(), kN, recorded_json.c_str());
   return 0;
 }

@@ -57,13 +57,17 @@ INSTANTIATE_TEST_SUITE_P(Classes, UnsteadyWind,
                                            ClassCase{"turbulent_forest", {2}, 0.1, 150}),
                          [](const auto& info) { return std::string(info.param.scenario); });
 
-// The payload step is what the force-unaware stack cannot fly (it sinks onto the ground
-// or the beam); the proposed one moves its nominal force within a few keyframes.
+// The payload step is what the force-unaware stack cannot fly (it sinks under the goal,
+// onto the ground or the beam); the proposed one moves its nominal force within a few
+// keyframes.
 TEST(UnsteadyWindBaseline, ThePayloadStepDefeatsTheUnawareStack) {
   const TrialResult unaware = fly("payload_step", 1, Method::kUnaware);
   const TrialResult proposed = fly("payload_step", 1);
   EXPECT_TRUE(proposed.success) << proposed.summary_json;
-  EXPECT_GT(proposed.min_clearance_m, unaware.min_clearance_m) << unaware.summary_json;
+  // It no longer always touches the ground or the beam (the faster NMPC of issue 22 holds
+  // it up longer: 0.33 m of clearance at seed 1), but it never reaches the goal (0 of 20
+  // seeds, docs/results.md).
+  EXPECT_FALSE(unaware.success) << unaware.summary_json;
 }
 
 }  // namespace

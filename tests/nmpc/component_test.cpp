@@ -15,6 +15,7 @@
 
 #include "gust/core/lockstep_bus.hpp"
 #include "gust/nmpc/nmpc_component.hpp"
+#include "gust/sim/autopilot.hpp"
 #include "gust/sim/sim_component.hpp"
 
 namespace gust::nmpc {
@@ -255,6 +256,55 @@ TEST(NmpcComponent, FollowsAStraightPathInsideItsCorridor) {
   }
   // The ellipsoids grow along the horizon (disturbance accumulates).
   EXPECT_GT(pr.stages().back().safe_ellipsoid()[3], pr.stages()[1].safe_ellipsoid()[3]);
+}
+
+// Flies the straight 4 m path at 1.5 m/s through `corridor` (samples on polytope 0 while
+// x <= switch_x): the worst distance to the reference, and the polytope each prediction
+// stage with a reference in x_probe had (max over the run).
+struct SwitchRun {
+  double worst_tracking = 0;
+  uint32_t probe_polytope = 0;
+};
+SwitchRun fly_two_boxes(const std::vector<msg::Polytope>& boxes, double switch_x, double x_probe_lo,
+                        double x_probe_hi) {
+  Loop loop(scenario("hover.yaml"));
+  loop.forward_force = true;
+  const msg::ReferencePath path = straight_path(3, {0, 0, 1.2}, {4, 0, 1.2}, 1.5, 1.5, kNsPerSec);
+  msg::Corridor c;
+  c.path_id(3);
+  c.revision(1);
+  c.polytopes(boxes);
+  for (const auto& smp : path.samples())
+    c.sample_polytope().push_back(boxes.size() > 1 && vec(smp.position()).x() > switch_x ? 1 : 0);
+  loop.bus.run_until(kNsPerSec - 100 * kNsPerMs);
+  loop.path_pub.publish(path);
+  loop.corridor_pub.publish(c);
+  loop.bus.run_until(path.samples().back().t_ns() + kNsPerSec);
+  SwitchRun run;
+  for (const auto& g : loop.truth.samples)
+    if (g.header().stamp_ns() >= kNsPerSec)
+      run.worst_tracking = std::max(run.worst_tracking, (vec(g.position()) - path_at(path, g.header().stamp_ns())).norm());
+  for (const auto& pr : loop.predictions.samples)
+    for (const auto& st : pr.stages()) {
+      const double x = path_at(path, st.t_ns()).x();
+      if (x > x_probe_lo && x < x_probe_hi) run.probe_polytope = std::max(run.probe_polytope, st.polytope());
+    }
+  return run;
+}
+
+TEST(NmpcComponent, AReferenceBeyondItsPolytopesTightenedFaceTakesTheNextPolytope) {
+  // Box 0 ends at x = 2.3, box 1 starts at 1.7; the samples stay on box 0 up to x = 2.2 (the
+  // corridor keeps a sample on a polytope while it is inside it). The safe ellipsoid
+  // (body 0.22 m + reachable set) keeps the stage 0.3 m or more inside box 0's end face, so
+  // references at x in (2.0, 2.2) lie beyond box 0's tightened interior: a stage held in
+  // box 0 stopped at that face and the vehicle fell behind at every such switch (issue 22).
+  const msg::Polytope box0 = box({-1.0, -0.6, 0.7}, {2.3, 0.6, 1.8});
+  const msg::Polytope box1 = box({1.7, -0.6, 0.7}, {5.0, 0.6, 1.8});
+  const SwitchRun two = fly_two_boxes({box0, box1}, 2.2, 2.0, 2.2);
+  const SwitchRun one = fly_two_boxes({box({-1.0, -0.6, 0.7}, {5.0, 0.6, 1.8})}, 10.0, 2.0, 2.2);
+  std::printf("worst tracking: two boxes %.3f m, one box %.3f m\n", two.worst_tracking, one.worst_tracking);
+  EXPECT_EQ(two.probe_polytope, 1u) << "stages with a reference beyond box 0's tightened face fly in box 1";
+  EXPECT_LT(two.worst_tracking, one.worst_tracking + 0.03) << "the switch costs no lag";
 }
 
 TEST(NmpcComponent, StaysInsideTheCorridorInAWindZoneWithTheNominalForce) {
@@ -770,6 +820,52 @@ TEST(NmpcComponent, TwoRunsGiveIdenticalSetpoints) {
   const auto b = setpoint_trace();
   ASSERT_GT(a.size(), 200u * 12u);
   EXPECT_EQ(a, b);
+}
+
+// The sim's autopilot at hover given a 2 m/s^2 step of feed-forward acceleration along x
+// (setpoints that move with it, so its position / velocity feedback stays near zero):
+// the time until the vehicle's own acceleration reaches 63 % of the step (its attitude
+// and rotor response, which the NMPC's model, taking Euler rates as inputs, does not have).
+double autopilot_acceleration_rise_s() {
+  const sim::VehicleParams vehicle;
+  const sim::Quadrotor quad(vehicle, 0.0);
+  sim::Autopilot pilot(sim::AutopilotParams{}, vehicle, Eigen::Vector3d(0, 0, 1), 0.0);
+  sim::QuadrotorState x;
+  x.p << 0, 0, 1;
+  const double hover = std::sqrt(vehicle.mass_kg * 9.81 / (4 * vehicle.thrust_coefficient));
+  x.rotor_speeds.setConstant(hover);
+  const double dt = 0.0025, step_at = 0.5, a = 2.0;
+  Eigen::Vector3d v_prev = x.v;
+  double rise = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 800; ++i) {
+    const double t = i * dt;
+    sim::Setpoint sp;
+    sp.stamp = from_sec(t);
+    const double tau = std::max(0.0, t - step_at);
+    sp.position << 0.5 * a * tau * tau, 0, 1;
+    sp.velocity << a * tau, 0, 0;
+    sp.acceleration << (t >= step_at ? a : 0.0), 0, 0;
+    pilot.accept(sp, from_sec(t));
+    const sim::AutopilotOutput out = pilot.update(x, from_sec(t), dt);
+    quad.step(&x, out.rotor_speed_cmd, dt, [](const Eigen::Vector3d&, double) { return Eigen::Vector3d::Zero(); });
+    const double ax = (x.v.x() - v_prev.x()) / dt;
+    v_prev = x.v;
+    if (t >= step_at && ax >= 0.63 * a) return t + dt - step_at;
+  }
+  return rise;
+}
+
+TEST(NmpcComponentConfig, TheSetpointLeadMatchesTheAutopilotsMeasuredResponse) {
+  // setpoint_lead_s takes the setpoint's acceleration and attitude that far ahead in the
+  // prediction, to make up for that response: at least the measured rise time, at most
+  // 0.1 s more (the step overshoots; the Table I sweep in docs/results.md picked the
+  // lead within that band). Retuning the autopilot moves the band.
+  const double rise = autopilot_acceleration_rise_s();
+  const double lead = NmpcComponentConfig{}.setpoint_lead_s;
+  std::printf("autopilot: acceleration at 63 %% of a step after %.3f s; setpoint_lead_s %.3f s\n", rise, lead);
+  EXPECT_GT(rise, 0.05);
+  EXPECT_GE(lead, rise - 0.01);
+  EXPECT_LE(lead, rise + 0.1);
 }
 
 TEST(NmpcComponent, RejectsABadConfigAtConstruction) {

@@ -23,10 +23,13 @@ using Ipopt::Number;
 // |roll|, |pitch| <= tilt as 10 one-sided rows.
 class NmpcTnlp : public Ipopt::TNLP {
  public:
+  // The solver's frozen data of the NLP: tightened offsets, yaw, input and attitude
+  // references (NmpcConfig::feed_forward).
   NmpcTnlp(const NmpcConfig& c, const NmpcProblem& p,
            const std::array<Eigen::Matrix<double, kMaxHalfspaces, 1>, kN + 1>& tight,
-           const std::array<double, kN + 1>& yaw_ref)
-      : c_(c), p_(p), tight_(tight), yaw_(yaw_ref) {
+           const std::array<double, kN + 1>& yaw_ref, const std::array<Input, kN + 1>& u_ref,
+           const std::array<Eigen::Vector2d, kN + 1>& att_ref)
+      : c_(c), p_(p), tight_(tight), yaw_(yaw_ref), u_ref_(u_ref), att_ref_(att_ref) {
     int s = 0;
     for (int k = 1; k <= kN; ++k) {
       for (int i = 0; i < p.corridor[k].count; ++i) rows_.push_back({k, i, 0.0, s++});
@@ -191,6 +194,8 @@ class NmpcTnlp : public Ipopt::TNLP {
         add(ix(k) + kVel + j, ix(k) + kVel + j, sigma * 2 * wv);
       }
       add(ix(k) + kYaw, ix(k) + kYaw, sigma * 2 * wy);
+      add(ix(k) + kRoll, ix(k) + kRoll, sigma * 2 * w.attitude);
+      add(ix(k) + kPitch, ix(k) + kPitch, sigma * 2 * w.attitude);
     }
     for (int k = 0; k < kN; ++k) {
       const State lam = Eigen::Map<const State>(lambda + kNx * k);
@@ -283,7 +288,8 @@ class NmpcTnlp : public Ipopt::TNLP {
       const Input uk = input(v, k);
       const Input prev = k == 0 ? before_ : input(v, k - 1);
       for (int j = 0; j < kNu; ++j) {
-        const double d = uk[j] - hover_[j], r = uk[j] - prev[j];
+        const double dref = k == 0 ? 0.0 : u_ref_[k][j] - u_ref_[k - 1][j];
+        const double d = uk[j] - u_ref_[k][j], r = uk[j] - prev[j] - dref;
         f += w.input[j] * d * d + w.rate[j] * r * r;
         if (g) {
           g[iu(k) + j] += 2 * w.input[j] * d + 2 * w.rate[j] * r;
@@ -309,6 +315,11 @@ class NmpcTnlp : public Ipopt::TNLP {
       const double dy = xs[kYaw] - yaw_[k];
       f += wy * dy * dy;
       if (g) g[ix(k) + kYaw] += 2 * wy * dy;
+      for (int j = 0; j < 2; ++j) {
+        const double da = xs[kRoll + j] - att_ref_[k][j];
+        f += w.attitude * da * da;
+        if (g) g[ix(k) + kRoll + j] += 2 * w.attitude * da;
+      }
     }
     for (const Row& r : rows_) {
       const double rho = r.halfspace >= 0 ? c_.corridor_penalty : c_.state_penalty;
@@ -322,12 +333,15 @@ class NmpcTnlp : public Ipopt::TNLP {
   const NmpcProblem& p_;
   const std::array<Eigen::Matrix<double, kMaxHalfspaces, 1>, kN + 1>& tight_;
   const std::array<double, kN + 1>& yaw_;
+  const std::array<Input, kN + 1>& u_ref_;
+  const std::array<Eigen::Vector2d, kN + 1>& att_ref_;
   std::vector<Row> rows_;
   Input hover_, before_;
 };
 
 TEST(NmpcIpopt, ConvergedSqpMatchesIpoptOnTheSameNlp) {
   NmpcConfig config;
+  config.weights.attitude = 3.0;  // every cost term on, the attitude one too
   // KKT inf-norm; with corridor multipliers at the L1 weight (2000) the QP's round-off
   // floor of the NLP residual is ~5e-8.
   config.sqp_tolerance = 1e-7;
@@ -346,6 +360,7 @@ TEST(NmpcIpopt, ConvergedSqpMatchesIpoptOnTheSameNlp) {
     // another halfspace is active.
     p.reference[k].position << 0.07 * k, 0.03 * k, 1.0 + 0.01 * k;
     p.reference[k].velocity << 1.4, 0.6, 0.2;
+    p.reference[k].acceleration << 0.4 * std::sin(0.3 * k), -0.5, 0.2;  // the feed-forward
     p.reference[k].yaw = 0.4;
     StagePolytope& c = p.corridor[k];
     c.count = 5;
@@ -362,7 +377,8 @@ TEST(NmpcIpopt, ConvergedSqpMatchesIpoptOnTheSameNlp) {
   ASSERT_EQ(s.termination, NmpcTermination::kConverged) << s.message << " kkt " << s.kkt_residual << " it " << s.sqp_iterations;
 
   Ipopt::SmartPtr<NmpcTnlp> nlp =
-      new NmpcTnlp(config, p, solver.tightened_offsets(), solver.yaw_reference());
+      new NmpcTnlp(config, p, solver.tightened_offsets(), solver.yaw_reference(), solver.input_reference(),
+                   solver.attitude_reference());
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetNumericValue("tol", 1e-11);
   app->Options()->SetNumericValue("constr_viol_tol", 1e-10);

@@ -28,12 +28,15 @@ TEST(NmpcConfig, DefaultsAreReferenceValuesAndShippedFileLoads) {
   EXPECT_FALSE(c.validate().has_value());
   EXPECT_DOUBLE_EQ(c.model.drag, 0.33);
   EXPECT_DOUBLE_EQ(c.model.ts, 0.05);
-  EXPECT_DOUBLE_EQ(c.weights.position, 7.0);
-  EXPECT_DOUBLE_EQ(c.weights.rate[0], 80.0);
-  EXPECT_DOUBLE_EQ(c.weights.terminal_position, 12.0);
-  EXPECT_DOUBLE_EQ(c.near_goal.position, 12.0);
+  // The Table I sweep's point (nmpc_config.hpp), not the released 7 / 80 / 12 (12 / 80 / 15).
+  EXPECT_DOUBLE_EQ(c.weights.position, 15.0);
+  EXPECT_DOUBLE_EQ(c.weights.rate[0], 10.0);
+  EXPECT_DOUBLE_EQ(c.weights.terminal_position, 25.0);
+  EXPECT_DOUBLE_EQ(c.weights.attitude, 0.0);
+  EXPECT_TRUE(c.feed_forward);
+  EXPECT_DOUBLE_EQ(c.near_goal.position, 15.0);
   EXPECT_DOUBLE_EQ(c.near_goal.input[3], 1.5);
-  EXPECT_DOUBLE_EQ(c.near_goal.terminal_position, 15.0);
+  EXPECT_DOUBLE_EQ(c.near_goal.terminal_position, 25.0);
   EXPECT_DOUBLE_EQ(c.frs.disturbance_bound, 0.5);
   EXPECT_EQ(c.frs.propagation, FrsPropagation::kExact);
   // The shipped file: the algorithm sections plus the gust_nmpc `component` section.
@@ -41,7 +44,10 @@ TEST(NmpcConfig, DefaultsAreReferenceValuesAndShippedFileLoads) {
   const NmpcComponentConfig fc = NmpcComponentConfig::load(root);
   root.finish();
   const NmpcConfig& f = fc.nmpc;
-  EXPECT_DOUBLE_EQ(f.weights.rate[2], 80.0);
+  EXPECT_DOUBLE_EQ(f.weights.rate[2], c.weights.rate[2]);
+  EXPECT_DOUBLE_EQ(f.weights.position, c.weights.position);
+  EXPECT_DOUBLE_EQ(f.near_goal.terminal_position, c.near_goal.terminal_position);
+  EXPECT_EQ(f.feed_forward, c.feed_forward);
   EXPECT_DOUBLE_EQ(f.max_tilt, c.max_tilt);
   EXPECT_EQ(f.frs.lqr_state_weight, c.frs.lqr_state_weight);
   const NmpcComponentConfig d;
@@ -98,6 +104,8 @@ TEST(NmpcConfig, ErrorsNameTheField) {
             std::string::npos);
   EXPECT_NE(load_error("near_goal: {input: [1, 1, 1, 0]}").find("near_goal.input"),
             std::string::npos);
+  EXPECT_NE(load_error("weights: {attitude: -2}").find("weights.attitude"), std::string::npos);
+  EXPECT_NE(load_error("feed_forward: maybe").find("feed_forward"), std::string::npos);
   EXPECT_EQ(load_error("weights: {input: [1, 1, 2, 0.5]}\nsolver: {qp_tolerance: 1e-7}"), "");
   NmpcConfig bad;
   bad.corridor_penalty = 0;
@@ -302,6 +310,94 @@ TEST(NmpcSolver, ASafeEllipsoidWiderThanTheCorridorStillHoldsTheBodyInside) {
   EXPECT_EQ(unscaled_share, 1.0);      // off: never cut
   EXPECT_LE(scaled, 0.01);             // the body stays inside (within the 1 cm margin)
   EXPECT_GT(unscaled, 0.03);           // the old constraint let the path pull it out
+}
+
+// A circle of radius 1.5 m at 2 m/s (2.7 m/s^2 inward) in a 1 m/s^2 side force the model
+// knows, flown on the solver's own model for 8 s: the worst distance to the reference
+// over the last 4 s (the steady laps).
+double circle_lag(const NmpcConfig& config) {
+  const double radius = 1.5, speed = 2.0;
+  NmpcSolver solver(config);
+  const double w = speed / radius;
+  const Eigen::Vector3d force(0, 1.0, 0);
+  auto ref_at = [&](double t) {
+    ReferenceStage r;
+    r.position << radius * std::cos(w * t), radius * std::sin(w * t), 1.0;
+    r.velocity << -speed * std::sin(w * t), speed * std::cos(w * t), 0;
+    r.acceleration << -speed * w * std::cos(w * t), -speed * w * std::sin(w * t), 0;
+    r.yaw = w * t + M_PI / 2;
+    return r;
+  };
+  State x = State::Zero();
+  x.segment<3>(kPos) = ref_at(0).position;
+  x.segment<3>(kVel) = ref_at(0).velocity;
+  x[kYaw] = M_PI / 2;
+  Input applied = Input::Zero();
+  double worst = 0;
+  for (int cyc = 0; cyc < 160; ++cyc) {
+    NmpcProblem p;
+    p.x0 = x;
+    p.last_input = applied;
+    p.nominal_force = force;
+    for (int k = 0; k <= kN; ++k) p.reference[k] = ref_at((cyc + k) * config.model.ts);
+    NmpcPrediction pred;
+    const NmpcSummary s = solver.solve_rti(p, &pred);
+    EXPECT_EQ(s.termination, NmpcTermination::kRtiStep) << s.message;
+    applied = pred.u[0];
+    x = rk4_step(config.model, x, applied, force);
+    if (cyc >= 80) worst = std::max(worst, (x.segment<3>(kPos) - ref_at((cyc + 1) * config.model.ts).position).norm());
+  }
+  return worst;
+}
+
+TEST(NmpcSolver, FeedForwardOfTheReferenceAccelerationRemovesTheLag) {
+  NmpcConfig config;
+  const double with = circle_lag(config);
+  config.feed_forward = false;
+  const double without = circle_lag(config);
+  std::printf("circle: worst distance to the reference %.3f m with feed-forward, %.3f m without\n", with, without);
+  EXPECT_LT(with, 0.5 * without);
+  EXPECT_LT(with, 0.2);
+}
+
+TEST(NmpcSolver, TheInputReferenceHoldsTheVehicleAgainstTheForce) {
+  // At rest in a 1 m/s^2 push along +x: thrust |g e3 - b|, no rates (drag plays no part).
+  NmpcConfig config;
+  NmpcSolver solver(config);
+  NmpcProblem p;
+  p.x0.segment<3>(kPos) << 0, 0, 1;
+  p.nominal_force << 1.0, 0, 0;
+  for (int k = 0; k <= kN; ++k) p.reference[k].position << 0, 0, 1;
+  NmpcPrediction pred;
+  ASSERT_EQ(solver.solve_rti(p, &pred).termination, NmpcTermination::kRtiStep);
+  for (int k = 0; k <= kN; ++k) {
+    EXPECT_NEAR(solver.input_reference()[k][kThrust], std::hypot(1.0, config.model.gravity), 1e-9);
+    EXPECT_NEAR(solver.input_reference()[k].head<3>().norm(), 0.0, 1e-9);
+  }
+  // The vehicle leans into the push: pitch < 0 tilts the thrust toward -x.
+  EXPECT_LT(pred.x[kN][kPitch], -0.02);
+}
+
+TEST(NmpcSolver, TheLastQpIsTheOneSolvedWithItsSolution) {
+  // gust_bench_nmpc --dump writes last_qp() with last_qp_solution(): the pair must match
+  // (it used to be the QP rebuilt after the step, with the previous QP's solution).
+  NmpcConfig config;
+  NmpcSolver solver(config);
+  NmpcProblem p;
+  p.x0.segment<3>(kPos) << 0, 0, 1;
+  p.nominal_force << 0, 1.0, 0;
+  for (int k = 0; k <= kN; ++k) {
+    p.reference[k].position << 0.1 * k, 0, 1;
+    p.reference[k].velocity << 2.0, 0, 0;
+    p.corridor[k] = box(Eigen::Vector3d(1, 0, 1), Eigen::Vector3d(3, 0.5, 0.5));
+  }
+  NmpcPrediction pred;
+  for (int cyc = 0; cyc < 3; ++cyc) {
+    ASSERT_EQ(solver.solve_rti(p, &pred).termination, NmpcTermination::kRtiStep);
+    const double residual = NmpcQpSolver::kkt_residual(solver.last_qp(), solver.last_qp_solution()).max();
+    EXPECT_LT(residual, 1e-4) << "cycle " << cyc;
+    p.x0 = pred.x[1];
+  }
 }
 
 TEST(NmpcSolver, ConvergedSqpReachesKktTolerance) {

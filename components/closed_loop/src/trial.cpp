@@ -324,7 +324,12 @@ TrialResult run_trial_here(const TrialSpec& spec) {
   if (!tracking)
     slots.push_back({"frontend", nullptr, [&](Bus& b) { frontend.emplace(b, frontend_cfg); }, [&] { frontend.reset(); }});
   slots.push_back({"corridor", nullptr, [&](Bus& b) { corridor.emplace(b, corridor_cfg); }, [&] { corridor.reset(); }});
-  slots.push_back({"nmpc", nullptr, [&](Bus& b) { nmpc.emplace(b, nmpc_cfg); }, [&] { nmpc.reset(); }});
+  slots.push_back({"nmpc", nullptr,
+                   [&](Bus& b) {
+                     nmpc.emplace(b, nmpc_cfg);
+                     if (spec.on_nmpc_qp) nmpc->set_qp_observer(spec.on_nmpc_qp);
+                   },
+                   [&] { nmpc.reset(); }});
   // Components go before their ComponentBus (a Bus outlives what is built on it), the last
   // built first, also when the trial throws.
   struct Teardown {
@@ -427,14 +432,29 @@ TrialResult run_trial_here(const TrialSpec& spec) {
   // Tracking mission: distance to the reference at the same time, and the arrival at its
   // end point (within the sim's goal tolerance, in the second half of the run).
   double arrival_s = std::numeric_limits<double>::quiet_NaN();
+  double window_cost = 0, window_ideal = 0, window_sq_error = 0, window_time = 0;
+  TimeNs last_truth = -1;
+  Eigen::Vector3d reference_now = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   bus.subscribe<msg::GroundTruth>("ground_truth", [&](const msg::GroundTruth& g) {
     const TimeNs t = g.header().stamp_ns();
+    const double dt = last_truth < 0 ? 0.0 : to_sec(t - last_truth);
+    last_truth = t;
     if (tracking) {
       const sim::EllipseReference& e = *scenario.reference;
       const Eigen::Vector3d p = msgs::to_eigen(g.position());
       const double ts = to_sec(t);
-      if (ts >= e.start_s && ts <= e.start_s + e.duration_s())
-        r.max_path_error_m = std::max(r.max_path_error_m, (sim::ellipse_setpoint(e, t).position - p).norm());
+      const sim::Setpoint ref = sim::ellipse_setpoint(e, t);
+      reference_now = ref.position;
+      if (ts >= e.start_s && ts <= e.start_s + e.duration_s()) {
+        const double err = (ref.position - p).norm();
+        r.max_path_error_m = std::max(r.max_path_error_m, err);
+        // Rectangle rule over the ground-truth samples (the sim's own cost integrates at
+        // its physics rate).
+        window_cost += msgs::to_eigen(g.commanded_acceleration()).squaredNorm() * dt;
+        window_ideal += (ref.acceleration - msgs::to_eigen(g.external_force())).squaredNorm() * dt;
+        window_sq_error += err * err * dt;
+        window_time += dt;
+      }
       const Eigen::Vector3d end = sim::ellipse_setpoint(e, from_sec(e.start_s + e.duration_s())).position;
       if (std::isnan(arrival_s) && ts >= e.start_s + 0.5 * e.duration_s() &&
           (p - end).norm() <= scenario.goal_tolerance_m)
@@ -450,6 +470,7 @@ TrialResult run_trial_here(const TrialSpec& spec) {
     ts.force_true = msgs::to_eigen(g.external_force());
     ts.force_est = force_est;
     ts.clearance_m = g.clearance();
+    ts.reference = reference_now;
     {
       const auto& o = g.orientation();
       ts.yaw_rad = std::atan2(2.0 * (o.w() * o.z() + o.x() * o.y()), 1.0 - 2.0 * (o.y() * o.y() + o.z() * o.z()));
@@ -483,6 +504,12 @@ TrialResult run_trial_here(const TrialSpec& spec) {
                                                     : std::numeric_limits<double>::quiet_NaN();
   }
   r.control_cost = s.control_cost;
+  if (tracking && window_time > 0) {
+    r.window_control_cost = window_cost;
+    r.window_ideal_cost = window_ideal;
+    r.rms_path_error_m = std::sqrt(window_sq_error / window_time);
+    r.window_s = window_time;
+  }
   r.min_clearance_m = s.min_clearance_m;
   r.sim_time_s = s.sim_time_s;
   r.summary_json = s.to_json();

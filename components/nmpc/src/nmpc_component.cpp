@@ -51,7 +51,7 @@ struct NmpcComponent::Path {
   uint32_t id = 0;
   bool reaches_goal = false;
   std::vector<TimeNs> t;
-  std::vector<Eigen::Vector3d> p, v;
+  std::vector<Eigen::Vector3d> p, v, a;
   std::vector<double> yaw;
 
   // Index i with t[i] <= time < t[i+1] (clamped to [0, n-2]); n >= 2.
@@ -65,6 +65,7 @@ struct NmpcComponent::Path {
     if (t.size() == 1 || time <= t.front()) {
       r.position = p.front();
       r.velocity = t.size() == 1 ? Eigen::Vector3d::Zero() : v.front();
+      r.acceleration = t.size() == 1 ? Eigen::Vector3d::Zero() : a.front();
       r.yaw = yaw.front();
     } else if (time >= t.back()) {  // after the end: at rest at the end
       r.position = p.back();
@@ -75,6 +76,7 @@ struct NmpcComponent::Path {
       const double w = static_cast<double>(time - t[i]) / static_cast<double>(t[i + 1] - t[i]);
       r.position = (1.0 - w) * p[i] + w * p[i + 1];
       r.velocity = (1.0 - w) * v[i] + w * v[i + 1];
+      r.acceleration = (1.0 - w) * a[i] + w * a[i + 1];
       r.yaw = (1.0 - w) * yaw[i] + w * yaw[i + 1];
     }
     return r;
@@ -195,7 +197,8 @@ void NmpcComponent::on_path(const msg::ReferencePath& m) {
   const char* problem = nullptr;
   if (s.empty()) problem = "no samples";
   for (size_t i = 0; !problem && i < s.size(); ++i) {
-    if (!finite(s[i].position()) || !finite(s[i].velocity()) || !std::isfinite(s[i].yaw()))
+    if (!finite(s[i].position()) || !finite(s[i].velocity()) || !finite(s[i].acceleration()) ||
+        !std::isfinite(s[i].yaw()))
       problem = "non-finite sample";
     else if (i > 0 && s[i].t_ns() <= s[i - 1].t_ns())
       problem = "sample times not strictly increasing";
@@ -213,6 +216,7 @@ void NmpcComponent::on_path(const msg::ReferencePath& m) {
     path->t.push_back(s[i].t_ns());
     path->p.push_back(msgs::to_eigen(s[i].position()));
     path->v.push_back(msgs::to_eigen(s[i].velocity()));
+    path->a.push_back(msgs::to_eigen(s[i].acceleration()));
     path->yaw.push_back(i == 0 ? s[i].yaw() : path->yaw.back() + wrap_angle(s[i].yaw() - path->yaw.back()));
   }
   path_ = std::move(path);
@@ -337,6 +341,45 @@ int NmpcComponent::holding_polytope(const CorridorData& c, const Eigen::Vector3d
   return -1;
 }
 
+namespace {
+// m: how far inside a polytope, tightened by the safe ellipsoid q, p lies (< 0: outside).
+double tightened_depth(const StagePolytope& poly, const Eigen::Vector3d& p, const Mat3& q) {
+  double depth = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < poly.count; ++i) {
+    const Eigen::Vector3d& a = poly.halfspaces[i].normal;
+    const double n = a.norm();
+    depth = std::min(depth, (poly.halfspaces[i].offset - a.dot(p) - std::sqrt(std::max(0.0, a.dot(q * a)))) / n);
+  }
+  return depth;
+}
+}  // namespace
+
+uint32_t NmpcComponent::choose_stage_polytope(const CorridorData& c, uint32_t lowest, uint32_t idx,
+                                              const Eigen::Vector3d& p_ref, const Eigen::Vector3d& p_hat,
+                                              const Mat3& q) {
+  uint32_t j = idx;
+  if (!contains(c.polytopes[idx], p_hat)) {
+    // A vehicle lagging its reference: the stage's predicted position (the last solution)
+    // is outside the polytope of its reference sample; the stage takes the latest earlier
+    // polytope that holds it (never one before the previous stage's). Constraining it into
+    // a polytope ahead would yank it across the corridor's faces instead of along the path.
+    for (uint32_t i = idx; i-- > lowest;)
+      if (contains(c.polytopes[i], p_hat)) {
+        j = i;
+        break;
+      }
+  } else if (idx + 1 < c.polytopes.size() && contains(c.polytopes[idx + 1], p_hat)) {
+    // The reference has left the tightened interior of its sample's polytope (the samples
+    // stay on a polytope while they are inside it, the safe ellipsoid's margin is not in
+    // that rule): held there, the stage would stop at the face and the vehicle trail the
+    // reference (issue 22: 0.5 m behind it after each switch on the ellipse). The next
+    // polytope, when it holds the prediction and the reference deeper, takes the stage.
+    const double here = tightened_depth(c.polytopes[idx], p_ref, q);
+    if (here < 0.0 && tightened_depth(c.polytopes[idx + 1], p_ref, q) > here + kStageSwitchMargin) j = idx + 1;
+  }
+  return std::max(j, lowest);
+}
+
 void NmpcComponent::build_reference(TimeNs t0, const Eigen::Vector3d& p_meas, const Eigen::Vector3d& v_meas) {
   const TimeNs ts = from_sec(config_.nmpc.model.ts);
   const TimeNs now = bus_.now();
@@ -388,6 +431,7 @@ void NmpcComponent::build_reference(TimeNs t0, const Eigen::Vector3d& p_meas, co
     if (!path_ || braking_) {
       problem_.reference[k].position = braking_ ? brake_position_ : hold_position_;
       problem_.reference[k].velocity.setZero();
+      problem_.reference[k].acceleration.setZero();
       problem_.reference[k].yaw = braking_ ? brake_yaw_ : hold_yaw_;
     } else {
       problem_.reference[k] = path_->at(tk);
@@ -395,23 +439,12 @@ void NmpcComponent::build_reference(TimeNs t0, const Eigen::Vector3d& p_meas, co
     Eigen::Vector3d p_hat;
     const bool have_hat = prediction_position(tk, &p_hat);
     if (corridor && !braking_) {
-      uint32_t idx = corridor->sample_polytope[path_->nearest(tk)];
-      // A vehicle lagging its reference: when the stage's predicted position (the last
-      // solution) is outside the polytope of its reference sample but inside an earlier
-      // one, the stage takes the latest such polytope (never one before the previous
-      // stage's). Constraining it into a polytope ahead would yank it across the
-      // corridor's faces instead of along the path.
-      if (have_hat && !contains(corridor->polytopes[idx], p_hat)) {
-        const uint32_t lowest = k > 0 ? stage_polytope_[k - 1] : 0;
-        for (uint32_t j = idx; j-- > lowest;)
-          if (contains(corridor->polytopes[j], p_hat)) {
-            idx = j;
-            break;
-          }
-      }
-      if (k > 0) idx = std::max(idx, stage_polytope_[k - 1]);
-      stage_polytope_[k] = idx;
-      problem_.corridor[k] = corridor->polytopes[idx];
+      Mat3 q_hat = Mat3::Zero();
+      prediction_ellipsoid(tk, &q_hat);
+      stage_polytope_[k] = choose_stage_polytope(*corridor, k > 0 ? stage_polytope_[k - 1] : 0,
+                                                 corridor->sample_polytope[path_->nearest(tk)],
+                                                 problem_.reference[k].position, have_hat ? p_hat : problem_.reference[k].position, q_hat);
+      problem_.corridor[k] = corridor->polytopes[stage_polytope_[k]];
     } else if (fallback) {
       // The earlier polytopes: each stage in one that holds its predicted position,
       // starting from the one holding the vehicle (consecutive polytopes overlap).
@@ -485,6 +518,7 @@ void NmpcComponent::on_cycle() {
   build_reference(t0, p_meas, odometry_.segment<3>(kVel));
 
   summary_ = solver_.solve_rti(problem_, &prediction_);
+  if (qp_observer_) qp_observer_(solver_.last_qp(), solver_.last_qp_solution(), summary_);
   last_solve_ = now;
   solved_before_ = true;
   ++counters_.solves;
@@ -618,6 +652,12 @@ void NmpcComponent::publish_status(TimeNs t0, msg::NmpcHealth health, const std:
 }
 
 // ---- setpoints ----------------------------------------------------------------------
+
+void NmpcComponent::prediction_ellipsoid(TimeNs t, Mat3* q) const {
+  if (!have_prediction_) return;
+  const double tau = std::clamp(to_sec(t - prediction_t0_) / config_.nmpc.model.ts, 0.0, static_cast<double>(kN));
+  *q = prediction_.safe_ellipsoid[static_cast<size_t>(std::lround(tau))];
+}
 
 State NmpcComponent::sample_prediction(double tau, Input* u) const {
   const double ts = config_.nmpc.model.ts;

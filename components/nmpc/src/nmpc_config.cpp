@@ -20,6 +20,7 @@ std::optional<ConfigIssue> check_weights(const std::string& prefix, const CostWe
       {"position", w.position},
       {"yaw", w.yaw},
       {"velocity", w.velocity},
+      {"attitude", w.attitude},
       {"terminal_position", w.terminal_position},
       {"terminal_yaw", w.terminal_yaw},
       {"terminal_velocity", w.terminal_velocity}};
@@ -51,6 +52,7 @@ CostWeights read_weights(const ConfigNode& n, const CostWeights& d) {
   w.position = n.get<double>("position", d.position);
   w.yaw = n.get<double>("yaw", d.yaw);
   w.velocity = n.get<double>("velocity", d.velocity);
+  w.attitude = n.get<double>("attitude", d.attitude);
   w.input = read_input_vector(n, "input", d.input);
   w.rate = read_input_vector(n, "rate", d.rate);
   w.terminal_position = n.get<double>("terminal_position", d.terminal_position);
@@ -74,10 +76,10 @@ Eigen::Matrix<double, D, 1> read_vector(const ConfigNode& n, const std::string& 
 }  // namespace
 
 NmpcConfig::NmpcConfig() {
-  near_goal.position = 12.0;
+  near_goal.position = 15.0;
   near_goal.input = Input::Constant(1.5);
-  near_goal.rate = Input::Constant(80.0);
-  near_goal.terminal_position = 15.0;
+  near_goal.rate = Input::Constant(10.0);
+  near_goal.terminal_position = 25.0;
   near_goal.terminal_velocity = 20.0;
   qp.max_iterations = 40;
   qp.tol_stationarity = qp.tol_equality = qp.tol_complementarity = 1e-6;  // RTI QP
@@ -134,6 +136,7 @@ NmpcConfig NmpcConfig::load(const ConfigNode& node) {
   const ConfigNode model = node.child("model");
   c.model.drag = model.get<double>("drag", c.model.drag);
   c.model.ts = model.get<double>("ts", c.model.ts);
+  c.feed_forward = node.get<bool>("feed_forward", c.feed_forward);
   c.weights = read_weights(node.child("weights"), c.weights);
   c.near_goal = read_weights(node.child("near_goal"), c.near_goal);
   const ConfigNode bounds = node.child("bounds");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <stdexcept>
 
 #include "gust/core/math.hpp"
@@ -13,6 +14,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 using VecC = Eigen::Matrix<double, kMaxHalfspaces, 1>;
 }  // namespace
@@ -39,9 +45,15 @@ struct NmpcSolver::Work {
   std::array<VecC, kN + 1> tight_b;
   std::array<double, kN + 1> tube_share;  // of the reachable-set margin kept per stage (tighten)
   std::array<double, kN + 1> yaw_ref;
+  std::array<Input, kN + 1> u_ref;              // input cost origin (feed_forward)
+  std::array<Eigen::Vector2d, kN + 1> att_ref;  // roll, pitch references
   Input u_hover;
   Input u_before;  // u_{-1}
-  NmpcQp qp;
+  // The QP solved last (qp, with its solution sol) and the one built at the new point to
+  // check the KKT residual (check); converged mode swaps them to solve the check next.
+  NmpcQp qp_a, qp_b;
+  NmpcQp* qp = &qp_a;
+  NmpcQp* check = &qp_b;
   NmpcQpSolution sol;
   NmpcQpSolution dual;  // multipliers of the last QP with a zero primal step (KKT check)
 };
@@ -56,10 +68,12 @@ NmpcSolver::NmpcSolver(const NmpcConfig& config)
 NmpcSolver::~NmpcSolver() = default;
 
 void NmpcSolver::reset() { w_->initialized = false; }
-const NmpcQp& NmpcSolver::last_qp() const { return w_->qp; }
+const NmpcQp& NmpcSolver::last_qp() const { return *w_->qp; }
 const NmpcQpSolution& NmpcSolver::last_qp_solution() const { return w_->sol; }
 const std::array<VecC, kN + 1>& NmpcSolver::tightened_offsets() const { return w_->tight_b; }
 const std::array<double, kN + 1>& NmpcSolver::yaw_reference() const { return w_->yaw_ref; }
+const std::array<Input, kN + 1>& NmpcSolver::input_reference() const { return w_->u_ref; }
+const std::array<Eigen::Vector2d, kN + 1>& NmpcSolver::attitude_reference() const { return w_->att_ref; }
 const SafeEllipsoids& NmpcSolver::ellipsoids() const { return w_->ell; }
 
 const CostWeights& NmpcSolver::weights(const NmpcProblem& p) const {
@@ -71,7 +85,9 @@ bool NmpcSolver::valid(const NmpcProblem& p) const {
   if (!p.disturbance_bound.allFinite()) return false;
   for (int k = 0; k <= kN; ++k) {
     const ReferenceStage& r = p.reference[k];
-    if (!r.position.allFinite() || !r.velocity.allFinite() || !std::isfinite(r.yaw)) return false;
+    if (!r.position.allFinite() || !r.velocity.allFinite() || !r.acceleration.allFinite() ||
+        !std::isfinite(r.yaw))
+      return false;
     const StagePolytope& c = p.corridor[k];
     if (c.count < 0 || c.count > kMaxHalfspaces) return false;
     for (int i = 0; i < c.count; ++i)
@@ -112,6 +128,42 @@ void NmpcSolver::warm_start(const NmpcProblem& p) {
   w.yaw_ref[0] = p.x0[kYaw] + wrap_angle(p.reference[0].yaw - p.x0[kYaw]);
   for (int k = 1; k <= kN; ++k)
     w.yaw_ref[k] = w.yaw_ref[k - 1] + wrap_angle(p.reference[k].yaw - p.reference[k - 1].yaw);
+  feed_forward(p);
+}
+
+void NmpcSolver::feed_forward(const NmpcProblem& p) {
+  Work& w = *w_;
+  if (!config_.feed_forward) {
+    w.u_ref.fill(w.u_hover);
+    w.att_ref.fill(Eigen::Vector2d::Zero());
+    return;
+  }
+  const ModelParams& m = config_.model;
+  const double g = m.gravity;
+  const double t_lo = config_.min_thrust_g * g, t_hi = config_.max_thrust_g * g;
+  const double tilt = 0.9 * config_.max_tilt, rate = 0.9 * config_.max_euler_rate;
+  // The model, v' = T r3 - kd (I - r3 r3') v + b_ext - g e3, solved for T r3 at the
+  // reference (a, v): one fixed-point step for the drag's r3 (the drag is small).
+  for (int k = 0; k <= kN; ++k) {
+    const ReferenceStage& r = p.reference[k];
+    const Eigen::Vector3d f0 = r.acceleration + Eigen::Vector3d(0, 0, g) - p.nominal_force;
+    Eigen::Vector3d z = f0.norm() > 1e-6 ? Eigen::Vector3d(f0.normalized()) : Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d f = f0 + m.drag * (r.velocity - z * z.dot(r.velocity));
+    if (f.z() > 1e-3) z = f.normalized();
+    // Body z in the heading frame: Ry(pitch) Rx(roll) e3 = [sin p cos r, -sin r, cos p cos r].
+    const double cy = std::cos(w.yaw_ref[k]), sy = std::sin(w.yaw_ref[k]);
+    const Eigen::Vector3d zh(cy * z.x() + sy * z.y(), -sy * z.x() + cy * z.y(), z.z());
+    w.att_ref[k] = Eigen::Vector2d(std::clamp(std::asin(std::clamp(-zh.y(), -1.0, 1.0)), -tilt, tilt),
+                                   std::clamp(std::atan2(zh.x(), zh.z()), -tilt, tilt));
+    w.u_ref[k][kThrust] = std::clamp(f.norm(), t_lo, t_hi);
+  }
+  for (int k = 0; k < kN; ++k) {
+    const Eigen::Vector2d d = (w.att_ref[k + 1] - w.att_ref[k]) / m.ts;
+    w.u_ref[k][0] = std::clamp(d.x(), -rate, rate);
+    w.u_ref[k][1] = std::clamp(d.y(), -rate, rate);
+    w.u_ref[k][2] = std::clamp((w.yaw_ref[k + 1] - w.yaw_ref[k]) / m.ts, -rate, rate);
+  }
+  w.u_ref[kN].head<3>() = w.u_ref[kN - 1].head<3>();
 }
 
 void NmpcSolver::linearize(const NmpcProblem& p) {
@@ -167,7 +219,7 @@ void NmpcSolver::tighten(const NmpcProblem& p) {
   }
 }
 
-void NmpcSolver::build_qp(const NmpcProblem& p) {
+void NmpcSolver::build_qp(const NmpcProblem& p, NmpcQp* qp) {
   Work& w = *w_;
   const CostWeights& wt = weights(p);
   const Input wu = 2.0 * wt.input;
@@ -178,9 +230,9 @@ void NmpcSolver::build_qp(const NmpcProblem& p) {
       config_.min_thrust_g * g;
   u_hi << config_.max_euler_rate, config_.max_euler_rate, config_.max_euler_rate,
       config_.max_thrust_g * g;
-  w.qp.x0.setZero();
+  qp->x0.setZero();
   for (int k = 0; k <= kN; ++k) {
-    NmpcQp::Stage& s = w.qp.stage[k];
+    NmpcQp::Stage& s = qp->stage[k];
     const State& x = w.x[k];
     s.Q.setZero();
     s.S.setZero();
@@ -202,6 +254,11 @@ void NmpcSolver::build_qp(const NmpcProblem& p) {
       }
       s.Q(kYaw, kYaw) = wy;
       s.q[kYaw] = wy * (x[kYaw] - w.yaw_ref[k]);
+      const double wa = 2.0 * wt.attitude;
+      for (int i = 0; i < 2; ++i) {
+        s.Q(kRoll + i, kRoll + i) = wa;
+        s.q[kRoll + i] = wa * (x[kRoll + i] - w.att_ref[k][i]);
+      }
     }
     // Bounds on the state deltas (soft), stages 1..N.
     s.x_lower.setConstant(-kInf);
@@ -220,10 +277,10 @@ void NmpcSolver::build_qp(const NmpcProblem& p) {
     if (k < kN) {
       const Input& u = w.u[k];
       const Input& before = k == 0 ? w.u_before : w.u[k - 1];
-      const Input du = u - before;
+      const Input du = u - before - (k == 0 ? Input::Zero() : Input(w.u_ref[k] - w.u_ref[k - 1]));
       for (int j = 0; j < kNu; ++j) {
         s.R(j, j) = wu[j] + wr[j];
-        s.r[j] = wu[j] * (u[j] - w.u_hover[j]) + wr[j] * du[j];
+        s.r[j] = wu[j] * (u[j] - w.u_ref[k][j]) + wr[j] * du[j];
         // Rate cost on (u_k - u_prev): couples u with the QP state's u_prev block.
         s.Q(kNx + j, kNx + j) += wr[j];
         s.q[kNx + j] += -wr[j] * du[j];
@@ -269,8 +326,9 @@ double NmpcSolver::objective(const NmpcProblem& p, const std::array<State, kN + 
   double j = 0;
   for (int k = 0; k < kN; ++k) {
     const Input prev = k == 0 ? before : u[k - 1];
-    j += (wt.input.array() * (u[k] - hover).array().square()).sum();
-    j += (wt.rate.array() * (u[k] - prev).array().square()).sum();
+    const Input dref = k == 0 ? Input::Zero() : Input(w.u_ref[k] - w.u_ref[k - 1]);
+    j += (wt.input.array() * (u[k] - w.u_ref[k]).array().square()).sum();
+    j += (wt.rate.array() * (u[k] - prev - dref).array().square()).sum();
   }
   for (int k = 1; k <= kN; ++k) {
     const bool terminal = k == kN;
@@ -278,6 +336,7 @@ double NmpcSolver::objective(const NmpcProblem& p, const std::array<State, kN + 
     j += (terminal ? wt.terminal_position : wt.position) *
          (x[k].segment<3>(kPos) - ref.position).squaredNorm();
     j += (terminal ? wt.terminal_yaw : wt.yaw) * std::pow(x[k][kYaw] - w.yaw_ref[k], 2);
+    j += wt.attitude * (x[k].segment<2>(kRoll) - w.att_ref[k]).squaredNorm();
     const double wv = terminal ? (p.path_end_in_horizon ? wt.terminal_velocity : 0.0) : wt.velocity;
     j += wv * (x[k].segment<3>(kVel) - ref.velocity).squaredNorm();
     for (int i = 0; i < 3; ++i)
@@ -353,6 +412,7 @@ Eigen::Vector3d disturbance_bound(const NmpcProblem& p, double configured) {
 
 NmpcSummary NmpcSolver::solve_rti(const NmpcProblem& p, NmpcPrediction* prediction) {
   const auto t0 = Clock::now();
+  const double cpu0 = thread_cpu_ms();
   NmpcSummary s;
   s.sqp_max_iterations = 1;
   if (!valid(p)) {
@@ -369,10 +429,10 @@ NmpcSummary NmpcSolver::solve_rti(const NmpcProblem& p, NmpcPrediction* predicti
   tighten(p);
   s.frs_ms = ms_since(t_frs);
   const auto t_rti = Clock::now();
-  build_qp(p);
+  build_qp(p, w_->qp);
   qp_solver_.set_options(config_.qp);
   const auto t_qp = Clock::now();
-  const QpSummary qs = qp_solver_.solve(w_->qp, &w_->sol);
+  const QpSummary qs = qp_solver_.solve(*w_->qp, &w_->sol);
   s.qp_ms = ms_since(t_qp);
   s.qp_iterations = s.qp_iterations_last = qs.iterations;
   s.qp_termination = qs.termination;
@@ -386,19 +446,22 @@ NmpcSummary NmpcSolver::solve_rti(const NmpcProblem& p, NmpcPrediction* predicti
     s.message = "one real-time iteration";
   }
   s.rti_ms = ms_since(t_rti) + lin_ms;
-  // KKT residual at the new point (its linearisation also fills the gaps for finish()).
+  // KKT residual at the new point (its linearisation also fills the gaps for finish()),
+  // judged on a QP of its own: last_qp() stays the QP that was solved.
   linearize(p);
-  build_qp(p);
+  build_qp(p, w_->check);
   as_dual_point(w_->sol, &w_->dual);
-  s.kkt_residual = NmpcQpSolver::kkt_residual(w_->qp, w_->dual).max();
+  s.kkt_residual = NmpcQpSolver::kkt_residual(*w_->check, w_->dual).max();
   finish(p, &s, prediction);
   s.usable = qs.usable() && s.max_violation <= config_.usable_violation;
   s.total_ms = ms_since(t0);
+  s.cpu_ms = thread_cpu_ms() - cpu0;
   return s;
 }
 
 NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* prediction) {
   const auto t0 = Clock::now();
+  const double cpu0 = thread_cpu_ms();
   NmpcSummary s;
   s.sqp_max_iterations = config_.sqp_max_iterations;
   if (!valid(p)) {
@@ -422,7 +485,7 @@ NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* pr
   const double qtol_max = std::max(qtol_min, config_.qp.tol_stationarity);
   qo.max_iterations = std::max(qo.max_iterations, 60);
   double kkt = kInf;
-  build_qp(p);
+  build_qp(p, w_->qp);
   s.termination = NmpcTermination::kMaxIterations;
   s.message = "SQP iteration limit";
   bool qp_ok = true;
@@ -431,7 +494,7 @@ NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* pr
     qo.tol_stationarity = qo.tol_equality = qo.tol_complementarity = qtol;
     qp_solver_.set_options(qo);
     const auto t_qp = Clock::now();
-    const QpSummary qs = qp_solver_.solve(w_->qp, &w_->sol);
+    const QpSummary qs = qp_solver_.solve(*w_->qp, &w_->sol);
     s.qp_ms += ms_since(t_qp);
     s.qp_iterations += qs.iterations;
     s.qp_iterations_last = qs.iterations;
@@ -445,21 +508,23 @@ NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* pr
     apply_step(1.0);
     s.sqp_iterations = it + 1;
     linearize(p);
-    build_qp(p);
+    build_qp(p, w_->check);
     as_dual_point(w_->sol, &w_->dual);
-    s.kkt_residual = NmpcQpSolver::kkt_residual(w_->qp, w_->dual).max();
+    s.kkt_residual = NmpcQpSolver::kkt_residual(*w_->check, w_->dual).max();
     kkt = s.kkt_residual;
     if (s.kkt_residual <= config_.sqp_tolerance) {
       s.termination = NmpcTermination::kConverged;
       s.message = "KKT residual below sqp_tolerance";
       break;
     }
+    if (it + 1 < config_.sqp_max_iterations) std::swap(w_->qp, w_->check);  // the next QP to solve
   }
   qp_solver_.set_options(config_.qp);
   finish(p, &s, prediction);
   s.usable = qp_ok && s.max_violation <= config_.usable_violation;
   s.total_ms = ms_since(t0);
   s.rti_ms = s.total_ms - s.frs_ms;
+  s.cpu_ms = thread_cpu_ms() - cpu0;
   return s;
 }
 

@@ -33,10 +33,12 @@
 #include <Eigen/Core>
 #include <functional>
 #include <optional>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "gust/closed_loop/fault_plan.hpp"
+#include "gust/nmpc/nmpc_component.hpp"
 
 namespace gust {
 class Bus;
@@ -61,6 +63,9 @@ struct TrialSpec {
   // Called once every component is on the bus, before the first step: attach observers
   // (e.g. a viewer) that live as long as the caller keeps them. Runs on the trial thread.
   std::function<void(Bus&)> on_bus;
+  // Called after every NMPC solve with the QP solved, its solution and the summary
+  // (NmpcComponent::set_qp_observer; re-set on a restart). Runs on the trial thread.
+  nmpc::NmpcComponent::QpObserver on_nmpc_qp;
   // A hostile or broken peer on the bus during the flight (fault_plan.hpp).
   std::optional<FaultSpec> fault;
   // > 0: sim time advances at most this many times wall time (for watching a trial live);
@@ -78,6 +83,8 @@ struct TraceSample {
   Eigen::Vector3d force_est{0, 0, 0};    // m/s^2, world, the latest external_force (0 before)
   double clearance_m = 0.0;              // body ellipsoid to the nearest obstacle
   double yaw_rad = 0.0;                  // true heading (the depth camera looks along it)
+  // m, world: the tracking mission's reference at t_s (NaN without one)
+  Eigen::Vector3d reference = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 struct TrialResult {
@@ -87,6 +94,14 @@ struct TrialResult {
   double traj_time_s = 0.0;        // s, first goal published -> last goal reached (NaN if not)
   double max_path_error_m = 0.0;   // tracking mission: max |p - reference(t)| while it moves
   double control_cost = 0.0;       // integral |a_cmd|^2 dt, m^2/s^3 (sim)
+  // Tracking mission, over the reference's motion window [start_s, start_s + duration]
+  // only (the paper's measure; NaN without a reference): integral |a_cmd|^2 dt, the same
+  // integral for flying the reference exactly in the force the vehicle met (|a_ref - f|^2:
+  // the least any controller can use), the RMS distance to the reference, the window (s).
+  double window_control_cost = std::numeric_limits<double>::quiet_NaN();
+  double window_ideal_cost = std::numeric_limits<double>::quiet_NaN();
+  double rms_path_error_m = std::numeric_limits<double>::quiet_NaN();
+  double window_s = std::numeric_limits<double>::quiet_NaN();
   double min_clearance_m = 0.0;    // body ellipsoid to obstacles, whole run (sim)
   int replans = 0;                 // planner_status transitions into REPLAN
   // Never unconstrained (nmpc_status): cycles flown inside an earlier corridor's polytopes,

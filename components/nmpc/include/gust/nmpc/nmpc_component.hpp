@@ -25,9 +25,10 @@
 //     farther than that bound from b_ext moves b_ext to the band's edge (a step before the
 //     statistics confirm it: the rest of the error is then what the reachable set covers).
 //   reference_path (msg::ReferencePath, latched): stage k takes the path at
-//     t_k = t0 + k ts (linear between samples; yaw unwrapped; after the end: the end
-//     position at rest). path_end_in_horizon when the end is before t_N and the path
-//     reaches the goal. Samples must be finite with strictly increasing t_ns.
+//     t_k = t0 + k ts (position, velocity, acceleration: the feed-forward of
+//     NmpcConfig::feed_forward; linear between samples; yaw unwrapped; after the end: the
+//     end position at rest). path_end_in_horizon when the end is before t_N and the path
+//     reaches the goal. Samples must be finite (acceleration too), with strictly increasing t_ns.
 //   corridor (msg::Corridor, latched): adopted only for the current path and only when
 //     valid (gust::msgs::check_corridor: >= 1 polytope of 4..32 finite unit-normal
 //     halfspaces, indices in range) and holding every path sample in its polytope (2 cm).
@@ -35,7 +36,9 @@
 //     it; all refusals counted. Stage k takes the polytope of the path sample nearest in
 //     time to t_k, or, when the last prediction puts stage k outside it (a lagging
 //     vehicle), the latest earlier polytope holding that predicted position (never one
-//     before stage k-1's).
+//     before stage k-1's); or the next polytope, when the stage's reference has left the
+//     sample's polytope tightened by the stage's last safe ellipsoid and the next one
+//     holds the predicted position and the reference deeper (choose_stage_polytope).
 //   Never unconstrained while moving: until the current path has a valid corridor, the
 //     stages are constrained by the last valid corridor's polytopes holding the vehicle
 //     (and each stage's predicted position), constraint_source PREVIOUS_CORRIDOR, DEGRADED.
@@ -53,7 +56,7 @@
 //     prediction sampled at now. Position: cubic Hermite between the stages' p and v;
 //     velocity: its derivative; Euler angles: linear (the model integrates constant rates
 //     over a stage). Acceleration, attitude, body rates and thrust are taken
-//     `setpoint_lead_s` (0.15 s) further ahead: the tracking controller's attitude response
+//     `setpoint_lead_s` (0.2 s) further ahead: the tracking controller's attitude response
 //     time, without which the loop is poorly damped. Acceleration: a_cmd = T R e3 - g e3 -
 //     kd (I - r3 r3^T) v, i.e. the model's dv/dt minus the nominal force: what the thrust
 //     must produce beyond gravity and rotor drag (a tracking controller with drag
@@ -91,6 +94,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -132,6 +136,10 @@ class NmpcComponent {
 
   const NmpcCounters& counters() const { return counters_; }
   const NmpcSummary& last_summary() const { return summary_; }
+  // Called after every solve with the QP that was solved, its solution and the summary
+  // (benches record the closed loop's QPs with it: gust_bench_nmpc). On the cycle's thread.
+  using QpObserver = std::function<void(const NmpcQp&, const NmpcQpSolution&, const NmpcSummary&)>;
+  void set_qp_observer(QpObserver observer) { qp_observer_ = std::move(observer); }
   // The latest prediction (valid once has_prediction()) and the time of its stage 0.
   bool has_prediction() const { return have_prediction_; }
   const NmpcPrediction& prediction() const { return prediction_; }
@@ -164,6 +172,13 @@ class NmpcComponent {
   static int holding_polytope(const CorridorData& c, const Eigen::Vector3d& p, int preferred = -1);
   // Position of the stored prediction at t (false when there is none).
   bool prediction_position(TimeNs t, Eigen::Vector3d* p) const;
+  // Safe ellipsoid of the stored prediction's stage nearest t (q untouched when none).
+  void prediction_ellipsoid(TimeNs t, Mat3* q) const;
+  // The polytope of c, >= lowest (the previous stage's), for a stage whose reference
+  // sample lies in polytope idx, with reference p_ref, predicted position p_hat and safe
+  // ellipsoid q (build_reference).
+  static uint32_t choose_stage_polytope(const CorridorData& c, uint32_t lowest, uint32_t idx,
+                                        const Eigen::Vector3d& p_ref, const Eigen::Vector3d& p_hat, const Mat3& q);
   // The stored prediction tau seconds after its stage 0 (clamped to the horizon) and the
   // input applied then.
   State sample_prediction(double tau, Input* u) const;
@@ -207,12 +222,17 @@ class NmpcComponent {
   Eigen::Vector3d force_bound_ = Eigen::Vector3d::Zero();  // adaptive FRS bound of the last estimate
   std::string force_refused_;
   TimeNs force_refused_at_ = 0;
-  static constexpr double kHoldTolerance = 0.02;  // m, a path sample this far outside its polytope is held
+  static constexpr double kHoldTolerance = 0.02;
+  // m: a stage leaves its reference sample's polytope for the next one when that holds the
+  // reference this much deeper (choose_stage_polytope).
+  static constexpr double kStageSwitchMargin = 0.02;  // m, a path sample this far outside its polytope is held
 
   // Hold point (no reference path), latched when holding begins.
   bool holding_ = false;
   Eigen::Vector3d hold_position_ = Eigen::Vector3d::Zero();
   double hold_yaw_ = 0.0;
+
+  QpObserver qp_observer_;
 
   // Solver state.
   NmpcProblem problem_;

@@ -83,10 +83,13 @@ struct NmpcComponentConfig {
   // used whenever there is no recent prediction.
   bool use_measured_attitude = true;  // `use_measured_attitude`
   // The setpoint's acceleration, attitude, body rates and thrust are taken this far ahead
-  // of its position and velocity in the prediction: the tracking controller's attitude
-  // response time (the sim's autopilot: k_attitude 8 1/s -> 0.125 s), so the commanded
-  // thrust direction is reached when the plan needs it.
-  double setpoint_lead_s = 0.15;  // `setpoint_lead_s`, in [0, 0.5]
+  // of its position and velocity in the prediction: the tracking controller's response
+  // time, so the commanded thrust direction is reached when the plan needs it. The sim's
+  // autopilot reaches 63 % of an acceleration step after 0.13 s and overshoots
+  // (tests/nmpc/component_test.cpp measures it); 0.2 s, within [rise, rise + 0.1], had
+  // the least path error and control cost in the Table I sweep (docs/results.md, 0.15
+  // before).
+  double setpoint_lead_s = 0.2;  // `setpoint_lead_s`, in [0, 0.5]
   // A cycle (FRS + RTI, wall time) slower than this is reported DEGRADED.
   double cycle_budget_ms = 25.0;  // `cycle_budget_ms`, in (0, 1000]
   // false: external_force is ignored (b_ext = 0), the force-unaware baseline of the

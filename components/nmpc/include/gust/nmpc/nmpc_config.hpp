@@ -3,12 +3,19 @@
 //
 // Cost (weights multiply squared errors; no factor 1/2):
 //   sum_{k=1}^{N-1} position |p_k - p_ref|^2 + yaw (yaw_k - yaw_ref)^2
-//                   + velocity |v_k - v_ref|^2
-// + sum_{k=0}^{N-1} sum_j input_j (u_k - u_hover)_j^2 + rate_j (u_k - u_{k-1})_j^2
+//                   + velocity |v_k - v_ref|^2 + attitude |(roll, pitch)_k - (roll, pitch)_ref|^2
+// + sum_{k=0}^{N-1} sum_j input_j (u_k - u_ref,k)_j^2
+//                   + rate_j ((u_k - u_{k-1}) - (u_ref,k - u_ref,k-1))_j^2
 // + terminal_position |p_N - p_ref|^2 + terminal_yaw (yaw_N - yaw_ref)^2
 // + [path end inside the horizon] terminal_velocity |v_N - v_ref|^2
 // + corridor_penalty * sum corridor slack + state_penalty * sum state-bound slack.
-// u_hover = [0, 0, 0, |g e3 - b_ext|], u_{-1} the last applied input. When the path end
+// With `feed_forward` (default) u_ref,k and (roll, pitch)_ref are what flying the
+// reference exactly takes (NmpcSolver: the thrust vector of the reference acceleration
+// against gravity, b_ext and drag, the Euler angles of that vector at the reference yaw,
+// their differences as rates), so following the reference costs no input effort and the
+// rate cost no longer trails it (issue 22: the 0.2 s lag of the input-rate-heavy cost);
+// without it u_ref = u_hover = [0, 0, 0, |g e3 - b_ext|] and the attitude reference is
+// level (the released scheme). u_{-1} is the last applied input, u_ref,-1 = u_ref,0. When the path end
 // is inside the horizon the `near_goal` weights replace position, input, rate and
 // terminal_position (the released planner's switch).
 //
@@ -36,13 +43,19 @@ namespace gust::nmpc {
 
 using ConfigIssue = gust::ConfigIssue;  // gust/core/validate.hpp
 
+// The position and rate weights (15 / 10; the released planner's 7 / 80 before): chosen
+// by the Table I sweep of docs/results.md (rate in {80, 20, 10, 5} x position in {7, 15,
+// 30} x setpoint lead in {0.15, 0.2}), the point with the least path error and control
+// cost whose Table II and III flights kept their success; the heavy rate weight made every
+// change of tilt slow, so a force step or a corridor switch left the vehicle behind.
 struct CostWeights {
-  double position = 7.0;           // 1/m^2
+  double position = 15.0;          // 1/m^2
   double yaw = 20.0;               // 1/rad^2 (the heading carries the camera: see the file comment)
   double velocity = 0.0;           // s^2/m^2 (stage velocity tracking; off by default)
+  double attitude = 0.0;           // 1/rad^2, roll and pitch against the reference's
   Input input = Input::Constant(1.0);   // on [roll_rate, pitch_rate, yaw_rate, T - T_hover]
-  Input rate = Input::Constant(80.0);   // on u_k - u_{k-1}
-  double terminal_position = 12.0;
+  Input rate = Input::Constant(10.0);   // on u_k - u_{k-1} (minus the reference's change)
+  double terminal_position = 25.0;
   double terminal_yaw = 20.0;
   double terminal_velocity = 20.0;  // only when the path end is inside the horizon
 };
@@ -50,7 +63,7 @@ struct CostWeights {
 struct NmpcConfig {
   ModelParams model;  // model.drag (`model.drag`), model.ts (`model.ts`)
   CostWeights weights;    // `weights`
-  CostWeights near_goal;  // `near_goal`: 12 / 1.5 / 80 / 15 (+ terminal velocity 20)
+  CostWeights near_goal;  // `near_goal`: 15 / 1.5 / 10 / 25 (+ terminal velocity 20)
   // Bounds (REFERENCE.md): `bounds.*`
   double max_euler_rate = 1.5707963267948966;  // rad/s, |roll/pitch/yaw rate| (90 deg/s)
   double min_thrust_g = 0.5;                   // thrust in [min, max] x g (mass-normalised)
@@ -67,6 +80,9 @@ struct NmpcConfig {
   // violated on opposite faces at once, whose slacks then sum to a constant and no longer
   // hold the vehicle anywhere (the forest collisions of issue 16). false: the full margin.
   bool scale_tube_to_corridor = true;
+  // `feed_forward`: the input and attitude references come from the reference's
+  // acceleration (see the cost above); false: hover and level.
+  bool feed_forward = true;
   // Solver (`solver.*`).
   QpOptions qp;                     // qp.max_iterations, tolerances
   int sqp_max_iterations = 50;      // converged mode

@@ -14,8 +14,9 @@
 // Inputs, units: x0 the measured state [p, v, roll, pitch, yaw]; last_input the input
 // applied during the previous cycle (u_{-1} of the rate cost); nominal_force b_ext
 // (m/s^2, world); reference p, v, yaw per stage (yaw is unwrapped along the horizon
-// from the measured yaw); per stage up to kMaxHalfspaces halfspaces a.p <= b (a need
-// not be unit length). Stage 0 is the measured state: its halfspaces are ignored.
+// from the measured yaw) and acceleration (the feed-forward); per stage up to
+// kMaxHalfspaces halfspaces a.p <= b (a need not be unit length). Stage 0 is the measured
+// state: its halfspaces are ignored.
 #pragma once
 
 #include <array>
@@ -53,6 +54,9 @@ struct StagePolytope {
 struct ReferenceStage {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s
+  // m/s^2, world: total (input + nominal force), excluding gravity, as PathSample's; the
+  // feed-forward of NmpcConfig::feed_forward.
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
   double yaw = 0;                                      // rad
 };
 
@@ -103,6 +107,9 @@ struct NmpcSummary {
   double max_state_violation = 0;  // worst |v| / tilt bound violation
   double objective = 0;      // NLP objective incl. L1 penalties
   double frs_ms = 0, qp_ms = 0, rti_ms = 0, total_ms = 0;  // rti_ms: linearise + QP + update
+  // Thread CPU time of the whole call (unlike the wall times above, robust to preemption
+  // on a shared machine).
+  double cpu_ms = 0;
 };
 
 class NmpcSolver {
@@ -121,13 +128,19 @@ class NmpcSolver {
   void reset();
 
   const NmpcConfig& config() const { return config_; }
-  // The last QP solved and its solution (for dumps and outside solvers).
+  // The last QP solved and its solution (for dumps and outside solvers): the QP of the
+  // step taken, not the one rebuilt after it for the KKT check.
   const NmpcQp& last_qp() const;
   const NmpcQpSolution& last_qp_solution() const;
   // The NLP of the last call, with the ellipsoid tightening frozen: per stage the
   // tightened offsets b - ||Q^{1/2} a|| and the unwrapped yaw references.
   const std::array<Eigen::Matrix<double, kMaxHalfspaces, 1>, kN + 1>& tightened_offsets() const;
   const std::array<double, kN + 1>& yaw_reference() const;
+  // The input reference u_ref,k of the last call's cost (NmpcConfig::feed_forward):
+  // [roll rate, pitch rate, yaw rate, thrust] that fly the reference exactly.
+  const std::array<Input, kN + 1>& input_reference() const;
+  // The roll / pitch references of the last call's attitude cost (rad).
+  const std::array<Eigen::Vector2d, kN + 1>& attitude_reference() const;
   const SafeEllipsoids& ellipsoids() const;
   // NLP objective (incl. L1 penalties at the implied slacks) of a trajectory for
   // `problem` with the frozen tightening of the last call.
@@ -138,9 +151,10 @@ class NmpcSolver {
   struct Work;
   bool valid(const NmpcProblem& p) const;
   void warm_start(const NmpcProblem& p);
+  void feed_forward(const NmpcProblem& p);
   void linearize(const NmpcProblem& p);
   void tighten(const NmpcProblem& p);
-  void build_qp(const NmpcProblem& p);
+  void build_qp(const NmpcProblem& p, NmpcQp* qp);
   void apply_step(double alpha);
   void finish(const NmpcProblem& p, NmpcSummary* s, NmpcPrediction* out);
   const CostWeights& weights(const NmpcProblem& p) const;
