@@ -4,6 +4,8 @@
 //   gust_topic hz imu                     receive rate
 //   gust_topic pub goal '{x: 10, y: 0, z: 1.2}' [--rate HZ --count N] [--keep] [--strength S]
 // Relative topic names take the vehicle namespace (--vehicle, default uav1).
+// Under a Fast DDS discovery server (ROS_DISCOVERY_SERVER) it is a super client of it, so
+// `list` sees every writer and reader of the domain, as with multicast discovery.
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
@@ -207,7 +209,10 @@ int main(int argc, char** argv) {
   if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
   return gust::run_main("gust_topic", a.app, [&] {
     const auto& stop = gust::install_stop_signals();
-    DdsBus bus(gust::make_dds_options(a.app, "gust_topic"));
+    gust::DdsBusOptions options = gust::make_dds_options(a.app, "gust_topic");
+    // A tool: it sees every writer and reader of the domain, also under a discovery server.
+    options.discover_all_endpoints = true;
+    DdsBus bus(options);
     if (list->parsed()) return cmd_list(bus, a, stop);
     if (echo->parsed()) return cmd_echo(bus, a, stop);
     if (hz->parsed()) return cmd_hz(bus, a, stop);

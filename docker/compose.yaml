@@ -41,6 +41,10 @@ x-gust-service: &gust-service
   restart: on-failure
   environment:
     FASTRTPS_DEFAULT_PROFILES_FILE: /opt/gust/config/dds/${GUST_DDS_PROFILE:-local}.xml
+    # Networks without multicast (docs/deployment.md): "address:11811" of a Fast DDS
+    # discovery server (config/dds/discovery-server.xml) makes every process, and the
+    # healthchecks' gust_topic, discover through it; "" keeps multicast discovery.
+    ROS_DISCOVERY_SERVER: ${GUST_DISCOVERY_SERVER:-}
     # DDS-Security (docs/security.md): /etc/gust/keystore turns it on in every process
     # (and the healthchecks' gust_topic, as the mission identity); "" leaves it off.
     GUST_SECURITY_DIR: ${GUST_SECURITY_DIR:-}

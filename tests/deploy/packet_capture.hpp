@@ -1,5 +1,6 @@
 // Test helper: captures every frame through one network interface of a network namespace
-// (an AF_PACKET socket, no libpcap) and counts the frames that contain given byte strings.
+// (an AF_PACKET socket, no libpcap) and counts the frames that contain given byte strings,
+// and the IPv4 UDP datagrams sent to a multicast group (DDS multicast discovery).
 // Needs root (CAP_NET_RAW, and CAP_SYS_ADMIN for setns). The socket is made on a thread
 // that joined the namespace, so the test's own threads stay in theirs.
 #pragma once
@@ -99,6 +100,11 @@ class PacketCapture {
     std::lock_guard<std::mutex> lock(mutex_);
     return bytes_;
   }
+  // Frames holding an IPv4 UDP datagram to a multicast address (224.0.0.0/4).
+  long long multicast_udp_frames() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return multicast_udp_frames_;
+  }
 
  private:
   void run(int fd) {
@@ -111,6 +117,7 @@ class PacketCapture {
       std::lock_guard<std::mutex> lock(mutex_);
       ++frames_;
       bytes_ += n;
+      if (is_multicast_udp(reinterpret_cast<const unsigned char*>(frame.data()), n)) ++multicast_udp_frames_;
       for (size_t i = 0; i < needles_.size(); ++i)
         if (std::search(frame.begin(), frame.begin() + n, needles_[i].begin(), needles_[i].end()) !=
             frame.begin() + n)
@@ -118,11 +125,18 @@ class PacketCapture {
     }
   }
 
+  // Ethernet II (type at 12), IPv4 header from 14: protocol at +9, destination at +16.
+  static bool is_multicast_udp(const unsigned char* f, ssize_t n) {
+    if (n < 34 || f[12] != 0x08 || f[13] != 0x00) return false;
+    return f[14 + 9] == 17 && (f[14 + 16] & 0xF0) == 0xE0;
+  }
+
   std::vector<std::string> needles_;
   mutable std::mutex mutex_;
   std::vector<long long> hits_;
   long long frames_ = 0;
   long long bytes_ = 0;
+  long long multicast_udp_frames_ = 0;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

@@ -11,9 +11,14 @@
 // security both are on the wire; the same flight with DDS-Security on (the compose
 // file's keystore volume and GUST_SECURITY_DIR, a keystore from scripts/security) must
 // reach the goal with neither in any frame.
+// Without multicast: the same flight with a Fast DDS discovery server
+// (fast-discovery-server -x config/dds/discovery-server.xml, Debian fastdds-tools) in the
+// vehicle's namespace and every process pointed at it by the compose file's
+// GUST_DISCOVERY_SERVER (ROS_DISCOVERY_SERVER): the goal must be reached with no UDP
+// datagram to a multicast group on the veth (the plain flight has them: SPDP).
 //
 // Needs root (CI runs as root): otherwise it FAILS saying so, it never passes silently.
-// Domains 88 (plain) and 105 (secure, tests/security's range).
+// Domains 88 (plain), 91 (discovery server) and 105 (secure, tests/security's range).
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -68,23 +73,44 @@ struct Running {
   std::unique_ptr<ChildProcess> process;
 };
 
-// What crossed the vehicle's veth end: frames with the goal's CDR and with the topic name.
+// What crossed the vehicle's veth end: frames with the goal's CDR and with the topic name,
+// and UDP datagrams to multicast groups.
 struct Plaintext {
   long long goal_frames = 0;
   long long topic_name_frames = 0;
   long long frames = 0;
+  long long multicast_udp_frames = 0;
 };
 
-// The flight on DDS domain `domain`, with DDS-Security when `keystore` is a folder.
-void fly_on_two_hosts(int domain, const std::string& keystore, const std::string& work, Plaintext* seen) {
+// Where the discovery server of config/dds/discovery-server.xml listens (every interface).
+constexpr int kDiscoveryServerPort = 11811;
+
+std::string discovery_server_binary() {
+  for (const char* p : {"/usr/bin/fast-discovery-server", "/usr/local/bin/fast-discovery-server"})
+    if (access(p, X_OK) == 0) return p;
+  return "";
+}
+
+// The flight on DDS domain `domain`, with DDS-Security when `keystore` is a folder, and
+// discovery through a discovery server in the vehicle's namespace when
+// `discovery_server`.
+void fly_on_two_hosts(int domain, const std::string& keystore, const std::string& work, Plaintext* seen,
+                      bool discovery_server = false) {
   const std::string why = NetnsPair::unavailable_reason();
   if (!why.empty()) FAIL() << "the two-namespace flight cannot run on this machine: " << why;
+  if (discovery_server && discovery_server_binary().empty())
+    FAIL() << "fast-discovery-server not found: scripts/setup installs it (Debian fastdds-tools)";
   NetnsPair::remove_leftovers();
 
   // Logs (and the named volumes) next to the test binary, kept for a look after a failure.
   mkdir(work.c_str(), 0755);
+  NetnsPair net(domain);
+  std::cout << "namespaces " << net.a() << " (" << net.address_a() << ") and " << net.b() << " ("
+            << net.address_b() << ")\n";
   gust::deploy::Variables vars = {
       {"GUST_DOMAIN", std::to_string(domain)}, {"GUST_DDS_PROFILE", "network"}, {"GUST_LOG_LEVEL", "info"}};
+  const std::string server_address = net.address_a() + ":" + std::to_string(kDiscoveryServerPort);
+  if (discovery_server) vars["GUST_DISCOVERY_SERVER"] = server_address;
   if (!keystore.empty()) {
     vars["GUST_KEYSTORE"] = keystore;
     vars["GUST_SECURITY_DIR"] = "/etc/gust/keystore";
@@ -122,10 +148,10 @@ void fly_on_two_hosts(int domain, const std::string& keystore, const std::string
     ASSERT_EQ(gust::deploy::host_path(service("sim"), security), keystore);
     setenv("GUST_SECURITY_DIR", keystore.c_str(), 1);
   }
-
-  NetnsPair net(domain);
-  std::cout << "namespaces " << net.a() << " (" << net.address_a() << ") and " << net.b() << " ("
-            << net.address_b() << ")\n";
+  // The compose file's discovery server switch, as the containers get it ("" when off).
+  const std::string ros_discovery_server = service("sim").environment.at("ROS_DISCOVERY_SERVER");
+  ASSERT_EQ(ros_discovery_server, discovery_server ? server_address : "");
+  setenv("ROS_DISCOVERY_SERVER", ros_discovery_server.c_str(), 1);
   // docker/.env's goal {x: 18, y: 0, z: 1.2}: three consecutive CDR doubles.
   PacketCapture capture(net.a(), net.a(),
                         {gust::deploy::cdr_doubles({18.0, 0.0, 1.2}), "uav1/trajectory_setpoint"});
@@ -145,6 +171,20 @@ void fly_on_two_hosts(int domain, const std::string& keystore, const std::string
     for (const auto& p : running) r += "\n--- " + p.name + " (" + p.ns + "):\n" + tail(p.process->output(), 6);
     return r + "\n(full logs in " + work + "/)";
   };
+
+  // The discovery server on the vehicle's host, before any process that needs it.
+  std::unique_ptr<ChildProcess> server;
+  if (discovery_server) {
+    server = std::make_unique<ChildProcess>(
+        net.in(net.a(), {discovery_server_binary(), "-x", kSource + "/config/dds/discovery-server.xml"}),
+        work + "/discovery_server.log");
+    for (int i = 0; i < 100 && server->output().find("Server is running") == std::string::npos; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ASSERT_NE(server->output().find("Server is running"), std::string::npos)
+        << "the discovery server did not start:\n" << server->output();
+    ASSERT_NE(server->output().find(":" + std::to_string(kDiscoveryServerPort)), std::string::npos)
+        << "the discovery server does not listen on port " << kDiscoveryServerPort << ":\n" << server->output();
+  }
 
   // The vehicle: sensors, estimator, map, and the mission's goal (so the goal crosses the
   // veth to the frontend). The other host: planning and control.
@@ -210,13 +250,18 @@ void fly_on_two_hosts(int domain, const std::string& keystore, const std::string
     if (p.process.get() == sim) continue;
     EXPECT_EQ(p.process->stop(), 0) << p.name << "\n" << tail(p.process->output(), 5);
   }
+  if (server) {
+    EXPECT_EQ(server->wait(0.05), -1) << "the discovery server ended during the flight:\n" << server->output();
+    server->stop();
+  }
   capture.stop();
   seen->goal_frames = capture.hits(0);
   seen->topic_name_frames = capture.hits(1);
   seen->frames = capture.frames();
+  seen->multicast_udp_frames = capture.multicast_udp_frames();
   std::cout << "captured on " << net.a() << ": " << capture.frames() << " frames, " << capture.bytes()
             << " B; with the goal's CDR: " << seen->goal_frames << ", with 'uav1/trajectory_setpoint': "
-            << seen->topic_name_frames << "\n";
+            << seen->topic_name_frames << "; UDP to a multicast group: " << seen->multicast_udp_frames << "\n";
   for (const auto& p : running)
     EXPECT_EQ(p.process->output().find("SECURITY Error"), std::string::npos) << p.name << report();
 }
@@ -228,6 +273,18 @@ TEST(TwoNamespaceFlight, ComposeServicesOnTwoHostsReachTheGoal) {
   // The capture works: without security the payload and the names are plain on the wire.
   EXPECT_GT(seen.goal_frames, 0) << "the goal never crossed the veth in plaintext";
   EXPECT_GT(seen.topic_name_frames, 0) << "discovery never named trajectory_setpoint in plaintext";
+  EXPECT_GT(seen.multicast_udp_frames, 0) << "multicast discovery (SPDP) never crossed the veth";
+}
+
+// Networks without multicast: the processes find each other through the discovery server
+// only; no datagram to a multicast group crosses between the hosts.
+TEST(TwoNamespaceFlight, ThroughADiscoveryServerWithoutMulticastReachTheGoal) {
+  Plaintext seen;
+  fly_on_two_hosts(91, "", "deploy_discovery_server_flight", &seen, true);
+  if (HasFatalFailure()) return;
+  EXPECT_GT(seen.frames, 1000) << "the capture saw too little";
+  EXPECT_GT(seen.topic_name_frames, 0) << "discovery (through the server) never named trajectory_setpoint";
+  EXPECT_EQ(seen.multicast_udp_frames, 0) << "UDP datagrams to multicast groups crossed the veth";
 }
 
 // Disabled: run once after the security merge, the healthchecks of nmpc and sim failed

@@ -16,6 +16,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -116,6 +117,22 @@ class SecurityErrorCollector final : public dds::LogConsumer {
 };
 
 // The builtin plugins' properties on the participant QoS (Fast DDS 2.9 names).
+// ROS_DISCOVERY_SERVER turns a participant with simple discovery into a client of the
+// servers it lists; a super client of the same servers learns every endpoint, not only
+// those matching its own.
+void use_discovery_server_as_super_client(dds::DomainParticipantQos* pq) {
+  namespace rtps = eprosima::fastrtps::rtps;
+  auto& discovery = pq->wire_protocol().builtin.discovery_config;
+  const std::string& servers = eprosima::fastdds::rtps::ros_discovery_server_env();
+  if (servers.empty() || discovery.discoveryProtocol != rtps::DiscoveryProtocol_t::SIMPLE) return;
+  rtps::RemoteServerList_t list;
+  if (!eprosima::fastdds::rtps::load_environment_server_info(servers, list) || list.empty())
+    throw std::runtime_error("ROS_DISCOVERY_SERVER='" + servers +
+                             "' is not a list of discovery servers (address:port, ';' between servers)");
+  discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::SUPER_CLIENT;
+  discovery.m_DiscoveryServers = list;
+}
+
 void add_security_properties(const DdsBusOptions& o, dds::DomainParticipantQos* pq) {
   const KeystoreFiles f = keystore_files(o.security_dir, o.security_identity);
   const auto uri = [](const std::string& file) { return "file://" + std::filesystem::absolute(file).string(); };
@@ -277,6 +294,7 @@ DdsBus::DdsBus(const DdsBusOptions& options)
   if (factory->get_participant_qos_from_profile("gust_participant", pq) != ReturnCode_t::RETCODE_OK)
     factory->get_default_participant_qos(pq);
   pq.name(options.participant_name);
+  if (options.discover_all_endpoints) use_discovery_server_as_super_client(&pq);
   const bool secure = !options.security_dir.empty();
   if (secure) {
     if (options.security_identity.empty())

@@ -22,6 +22,12 @@
 // SecurityError (a ConfigError: the apps exit 2) naming the file and the problem.
 // Writers and readers the permissions do not allow fail to be created (runtime_error
 // naming the topic and the identity).
+//
+// Discovery server (docs/deployment.md): with ROS_DISCOVERY_SERVER set, Fast DDS makes
+// the participant a client of those servers, which learns only the endpoints matching
+// its own. `discover_all_endpoints` (gust_topic: list, healthchecks) makes it a super
+// client of the same servers instead, which learns every endpoint of the domain; a
+// malformed ROS_DISCOVERY_SERVER then throws naming the value.
 #pragma once
 
 #include <atomic>
@@ -45,6 +51,7 @@ struct DdsBusOptions {
   std::string participant_name = "gust";
   std::string security_dir;          // DDS-Security keystore; "" -> security off
   std::string security_identity;     // the identity folder in security_dir (required with it)
+  bool discover_all_endpoints = false;  // under a discovery server: a super client (tools)
 };
 
 

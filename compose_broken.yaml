@@ -1,5 +1,0 @@
-services:
-  mapping:
-    image: gust
-    restart: sometimes
-    ipc: [host]
