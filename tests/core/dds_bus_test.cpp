@@ -1,5 +1,6 @@
 // DdsBus across two processes and two participants (domain ids 10-19, see tests/README.md).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <fstream>
@@ -131,6 +132,52 @@ TEST(DdsBus, BadOptionsAreRejectedWithTheCause) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("not a valid Fast DDS XML profiles file"), std::string::npos);
   }
+}
+
+// Under a discovery server (ROS_DISCOVERY_SERVER) a plain participant learns only the
+// endpoints matching its own; one with discover_all_endpoints (gust_topic) learns them all.
+TEST(DdsBus, UnderADiscoveryServerAToolSeesEveryEndpoint) {
+  const char* server_binary = "/usr/bin/fast-discovery-server";
+  if (access(server_binary, X_OK) != 0)
+    FAIL() << server_binary << " not found: scripts/setup installs it (Debian fastdds-tools)";
+  // A port of this process (parallel runs), on the loopback only.
+  const std::string address = "127.0.0.1:" + std::to_string(30000 + getpid() % 2000);
+  ChildProcess server({server_binary, "-i", "0", "-l", "127.0.0.1", "-p", address.substr(address.find(':') + 1)},
+                      "dds_discovery_server.log");
+  for (int i = 0; i < 100 && server.output().find("Server is running") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_NE(server.output().find("Server is running"), std::string::npos) << server.output();
+  setenv("ROS_DISCOVERY_SERVER", address.c_str(), 1);
+  DdsBus writer_bus(options(15));
+  auto ping = writer_bus.advertise<msg::TrajectorySetpoint>("ping");
+  DdsBusOptions tool_options = options(15);
+  tool_options.discover_all_endpoints = true;
+  DdsBus tool(tool_options);
+  DdsBus plain(options(15));
+  auto sees_ping = [](const DdsBus& bus) {
+    for (const auto& t : bus.discovered_topics())
+      if (t.name == "uav1/ping" && t.writers > 0) return true;
+    return false;
+  };
+  EXPECT_TRUE(spin_for(tool, 15.0, [&] { return sees_ping(tool); })) << server.output();
+  spin_for(plain, 2.0, [] { return false; });
+  EXPECT_FALSE(sees_ping(plain)) << "a plain client saw an endpoint that matches none of its own";
+  unsetenv("ROS_DISCOVERY_SERVER");
+}
+
+TEST(DdsBus, AMalformedDiscoveryServerListIsRejectedWithTheValue) {
+  setenv("ROS_DISCOVERY_SERVER", "10.0.0.1:99999", 1);
+  DdsBusOptions o = options(17);
+  o.discover_all_endpoints = true;
+  try {
+    DdsBus bus(o);
+    FAIL() << "port 99999 accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("ROS_DISCOVERY_SERVER='10.0.0.1:99999' is not a list of discovery servers"),
+              std::string::npos)
+        << e.what();
+  }
+  unsetenv("ROS_DISCOVERY_SERVER");
 }
 
 }  // namespace
