@@ -41,9 +41,12 @@ find_package(Ceres REQUIRED)
 # Only the PCL parts we use: io/visualization would pull in VTK.
 find_package(PCL 1.13 REQUIRED COMPONENTS common filters kdtree search octree)
 
-# Version string for --version, from git when available.
-execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE GUST_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+# Version string for --version, from git when available; -DGUST_GIT_DESCRIBE=... gives it
+# where the sources come without .git (the container image build, scripts/image).
+if(NOT GUST_GIT_DESCRIBE)
+  execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+    OUTPUT_VARIABLE GUST_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
 if(NOT GUST_GIT_DESCRIBE)
   set(GUST_GIT_DESCRIBE "unknown")
 endif()

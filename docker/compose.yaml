@@ -35,7 +35,9 @@ x-gust-service: &gust-service
   network_mode: host
   ipc: host
   pid: host
-  init: true  # forwards SIGTERM from `docker stop` and reaps the child
+  # No `init`: with the host's PID namespace the app is not PID 1, so `docker stop`'s
+  # SIGINT reaches it as on the host (and podman refuses an init without a private PID
+  # namespace).
   stop_signal: SIGINT
   stop_grace_period: 10s
   restart: on-failure
