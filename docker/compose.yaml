@@ -35,12 +35,18 @@ x-gust-service: &gust-service
   network_mode: host
   ipc: host
   pid: host
-  init: true  # forwards SIGTERM from `docker stop` and reaps the child
+  # No `init`: with the host's PID namespace the app is not PID 1, so `docker stop`'s
+  # SIGINT reaches it as on the host (and podman refuses an init without a private PID
+  # namespace).
   stop_signal: SIGINT
   stop_grace_period: 10s
   restart: on-failure
   environment:
     FASTRTPS_DEFAULT_PROFILES_FILE: /opt/gust/config/dds/${GUST_DDS_PROFILE:-local}.xml
+    # Networks without multicast (docs/deployment.md): "address:11811" of a Fast DDS
+    # discovery server (config/dds/discovery-server.xml) makes every process, and the
+    # healthchecks' gust_topic, discover through it; "" keeps multicast discovery.
+    ROS_DISCOVERY_SERVER: ${GUST_DISCOVERY_SERVER:-}
     # DDS-Security (docs/security.md): /etc/gust/keystore turns it on in every process
     # (and the healthchecks' gust_topic, as the mission identity); "" leaves it off.
     GUST_SECURITY_DIR: ${GUST_SECURITY_DIR:-}
