@@ -15,6 +15,17 @@ option(GUST_BUILD_BENCH "Build the benchmarks" ON)
 # OFF builds only the algorithm libraries and their tests (no IDL, DDS, components or
 # apps): quick iteration on one algorithm in its own build folder.
 option(GUST_WITH_DDS "Build the DDS types, components and apps" ON)
+# Fuzzing build (scripts/fuzz, its own folder build-fuzz/): clang, every target compiled
+# with ASan + UBSan and libFuzzer's coverage instrumentation, plus the harnesses of fuzz/.
+option(GUST_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang; instruments everything)" OFF)
+if(GUST_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GUST_FUZZ=ON needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ (scripts/fuzz does this)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Project code: all warnings. Third-party headers come in through imported targets,
 # which CMake treats as SYSTEM, so their warnings stay out.
@@ -73,6 +84,9 @@ if(GUST_WITH_DDS)
   add_subdirectory(apps)
 endif()
 
+if(GUST_WITH_DDS)
+  add_subdirectory(fuzz)
+endif()
 if(GUST_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

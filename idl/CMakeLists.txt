@@ -25,3 +25,9 @@ add_custom_command(
 add_library(gust_idl ${idl_sources})
 target_include_directories(gust_idl SYSTEM PUBLIC ${GUST_IDL_OUT})
 target_link_libraries(gust_idl PUBLIC fastcdr fastrtps)
+# clang in C++20 mode rejects Fast DDS 2.9's headers (fastcdr/Cdr.h compares a uint8_t with
+# an enum while fastrtps/types/TypesBase.h declares a template operator==: ambiguous with
+# C++20's reversed candidates); the generated code is C++11 and compiles as C++17.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set_target_properties(gust_idl PROPERTIES CXX_STANDARD 17)
+endif()

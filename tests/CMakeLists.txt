@@ -12,7 +12,7 @@ function(gust_have_targets var)
   set(${var} ${have} PARENT_SCOPE)
 endfunction()
 
-foreach(c IN LISTS GUST_COMPONENTS ITEMS apps deploy security)
+foreach(c IN LISTS GUST_COMPONENTS ITEMS apps deploy security fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${c}/CMakeLists.txt)
     add_subdirectory(${c})
   endif()

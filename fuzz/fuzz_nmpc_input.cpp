@@ -1,0 +1,5 @@
+// libFuzzer harness: nmpc_input (entry and input layout: fuzz/entries.hpp). Built with
+// GUST_FUZZ=ON; run by scripts/fuzz.
+#include "fuzz/entries.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) { return gust::fuzz::fuzz_nmpc_input(data, size); }
