@@ -10,17 +10,6 @@
 
 namespace gust::fuzz {
 
-const std::vector<const MessageType*>& all_message_types() {
-  static const std::vector<const MessageType*> types = [] {
-    std::vector<const MessageType*> v;
-#define GUST_FUZZ_TYPE(T) v.push_back(&message_type<msg::T>());
-    GUST_MESSAGE_TYPES(GUST_FUZZ_TYPE)
-#undef GUST_FUZZ_TYPE
-    return v;
-  }();
-  return types;
-}
-
 namespace {
 
 // The checks consumers apply to the sample (frontend, corridor, NMPC, tools).

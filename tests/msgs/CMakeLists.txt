@@ -1,3 +1,3 @@
-add_executable(gust_msgs_tests messages_test.cpp fields_test.cpp validate_test.cpp)
+add_executable(gust_msgs_tests messages_test.cpp fields_test.cpp validate_test.cpp cdr_walk_test.cpp)
 target_link_libraries(gust_msgs_tests PRIVATE gust_msgs fastrtps GTest::gtest_main gust_warnings)
 gtest_discover_tests(gust_msgs_tests)

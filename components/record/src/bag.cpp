@@ -24,6 +24,12 @@ CREATE INDEX messages_by_time ON messages(receive_ns, id);
 
 std::string sqlite_error(sqlite3* db) { return db ? sqlite3_errmsg(db) : "out of memory"; }
 
+// A text column; "" for NULL (std::string from a null pointer would throw logic_error).
+std::string column_text(sqlite3_stmt* s, int column) {
+  const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(s, column));
+  return p ? std::string(p) : std::string();
+}
+
 void finalize(sqlite3_stmt*& s) {
   if (s) sqlite3_finalize(s);
   s = nullptr;
@@ -197,7 +203,7 @@ BagReader::BagReader(const std::string& path) : RecordingReader(path) {
       std::vector<std::string> have;
       int rc;
       while ((rc = sqlite3_step(s)) == SQLITE_ROW)
-        have.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(s, 1)));
+        have.push_back(column_text(s, 1));
       sqlite3_finalize(s);
       if (rc != SQLITE_DONE) fail("not a Gust bag: " + sqlite_error(db_));
       if (have.empty()) fail("not a Gust bag: no table '" + table + "'");
@@ -208,8 +214,7 @@ BagReader::BagReader(const std::string& path) : RecordingReader(path) {
     sqlite3_stmt* s = nullptr;
     sqlite3_prepare_v2(db_, "SELECT key, value FROM metadata", -1, &s, nullptr);
     while (sqlite3_step(s) == SQLITE_ROW)
-      metadata_[reinterpret_cast<const char*>(sqlite3_column_text(s, 0))] =
-          reinterpret_cast<const char*>(sqlite3_column_text(s, 1));
+      metadata_[column_text(s, 0)] = column_text(s, 1);
     sqlite3_finalize(s);
     const std::string version = metadata("format_version");
     if (version.empty()) fail("not a Gust bag: no format_version in metadata");
@@ -222,9 +227,16 @@ BagReader::BagReader(const std::string& path) : RecordingReader(path) {
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
       BagTopic t;
       t.id = sqlite3_column_int64(s, 0);
-      t.name = reinterpret_cast<const char*>(sqlite3_column_text(s, 1));
-      t.type_name = reinterpret_cast<const char*>(sqlite3_column_text(s, 2));
-      t.qos = reinterpret_cast<const char*>(sqlite3_column_text(s, 3));
+      // NULL where the schema says NOT NULL: a damaged or hand-made file.
+      for (int c = 1; c <= 3; ++c)
+        if (sqlite3_column_type(s, c) == SQLITE_NULL) {
+          sqlite3_finalize(s);
+          fail("corrupt topics table: topic id " + std::to_string(t.id) + " has a NULL " +
+               (c == 1 ? "name" : c == 2 ? "type_name" : "qos"));
+        }
+      t.name = column_text(s, 1);
+      t.type_name = column_text(s, 2);
+      t.qos = column_text(s, 3);
       t.message_count = static_cast<uint64_t>(sqlite3_column_int64(s, 4));
       t.gap_count = static_cast<uint64_t>(sqlite3_column_int64(s, 5));
       topics_.push_back(std::move(t));
@@ -349,7 +361,7 @@ std::string BagReader::check_integrity() const {
   sqlite3_stmt* s = nullptr;
   if (sqlite3_prepare_v2(db_, "PRAGMA quick_check", -1, &s, nullptr) != SQLITE_OK) return sqlite_error(db_);
   std::string result;
-  if (sqlite3_step(s) == SQLITE_ROW) result = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+  if (sqlite3_step(s) == SQLITE_ROW) result = column_text(s, 0);
   else result = sqlite_error(db_);
   sqlite3_finalize(s);
   return result == "ok" ? "" : result;
