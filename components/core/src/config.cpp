@@ -136,7 +136,13 @@ std::string duplicate_in(const YAML::Node& n, const std::string& path, int depth
   if (n.IsMap()) {
     std::map<std::string, YAML::Mark> seen;
     for (const auto& kv : n) {
-      if (!kv.first.IsScalar()) continue;
+      // A list, map or null as a key: no field has such a name, and yaml-cpp's
+      // as<std::string>() on it throws (found by fuzz/fuzz_topic_yaml).
+      if (!kv.first.IsScalar()) {
+        const char* what = kv.first.IsSequence() ? "a list" : kv.first.IsMap() ? "a map" : "null";
+        return "key at " + position(kv.first.Mark(), true) + (path.empty() ? "" : " in '" + path + "'") + " is " +
+               what + ": keys must be scalars";
+      }
       const std::string key = kv.first.Scalar();
       const std::string sub = path.empty() ? key : path + "." + key;
       const YAML::Mark at = kv.first.Mark();

@@ -12,8 +12,8 @@
 //
 // Every YAML text the project reads (component configs, scenarios, launch files and
 // their --set values, message YAML of gust_topic pub) is parsed by parse_yaml() or
-// checked with find_duplicate_key(): a mapping key given twice in one map is an error
-// naming the file, the key path and both lines, e.g.
+// checked with find_duplicate_key(): a mapping key given twice in one map (or a list, map
+// or null used as a key) is an error naming the file, the key path and both lines, e.g.
 //   config/nmpc.yaml: duplicate key 'weights.position' at line 12 (first at line 9)
 // (yaml-cpp itself would silently keep the first value).
 #pragma once
@@ -66,8 +66,9 @@ YAML::Node parse_yaml(const std::string& text, const std::string& origin);
 
 // The first mapping key repeated within one map anywhere under `node`, described as
 // "duplicate key 'a.b' at line 7 (first at line 3)" (lines 1-based, columns added when
-// both are on one line); empty when every key is unique. For callers that report
-// errors without exceptions (message YAML).
+// both are on one line), or the first key that is not a scalar ("key at line 2, column 3
+// in 'weights' is a list: keys must be scalars"); empty when every key is a unique
+// scalar. For callers that report errors without exceptions (message YAML).
 std::string find_duplicate_key(const YAML::Node& node);
 
 namespace detail {
