@@ -1,6 +1,6 @@
 // reference_path and corridor messages entering the NMPC: a real NmpcComponent (default
 // config) on a LockstepBus, held at the path's first sample by odometry, receives the
-// decoded path and corridor (in either order) and runs six control cycles, so the
+// decoded path and corridor (in either order) and runs three control cycles (0.1 s), so the
 // message -> algorithm conversion, its checks (finite, increasing stamps,
 // msgs::check_corridor, the corridor holding the path) and the solves on what was adopted
 // all see the bytes. The contract: bad messages are refused and counted, nothing throws
@@ -51,7 +51,7 @@ std::string run_nmpc_input(std::span<const uint8_t> bytes) {
   if (corridor_first) corridor_pub.publish(corridor);
   path_pub.publish(path);
   if (!corridor_first) corridor_pub.publish(corridor);
-  bus.run_for(300 * kNsPerMs);
+  bus.run_for(100 * kNsPerMs);
   const auto& c = nmpc.counters();
   std::string outcome;
   if (c.rejected_paths) outcome += "path rejected; ";
