@@ -441,9 +441,10 @@ void NmpcComponent::build_reference(TimeNs t0, const Eigen::Vector3d& p_meas, co
     if (corridor && !braking_) {
       Mat3 q_hat = Mat3::Zero();
       prediction_ellipsoid(tk, &q_hat);
+      const Eigen::Vector3d& p_ref = problem_.reference[k].position;
       stage_polytope_[k] = choose_stage_polytope(*corridor, k > 0 ? stage_polytope_[k - 1] : 0,
-                                                 corridor->sample_polytope[path_->nearest(tk)],
-                                                 problem_.reference[k].position, have_hat ? p_hat : problem_.reference[k].position, q_hat);
+                                                 corridor->sample_polytope[path_->nearest(tk)], p_ref,
+                                                 have_hat ? p_hat : p_ref, q_hat);
       problem_.corridor[k] = corridor->polytopes[stage_polytope_[k]];
     } else if (fallback) {
       // The earlier polytopes: each stage in one that holds its predicted position,
@@ -467,6 +468,12 @@ bool NmpcComponent::prediction_position(TimeNs t, Eigen::Vector3d* p) const {
   const double w = tau - k;
   *p = (1.0 - w) * prediction_.x[k].segment<3>(kPos) + w * prediction_.x[k + 1].segment<3>(kPos);
   return true;
+}
+
+void NmpcComponent::prediction_ellipsoid(TimeNs t, Mat3* q) const {
+  if (!have_prediction_) return;
+  const double tau = std::clamp(to_sec(t - prediction_t0_) / config_.nmpc.model.ts, 0.0, static_cast<double>(kN));
+  *q = prediction_.safe_ellipsoid[static_cast<size_t>(std::lround(tau))];
 }
 
 void NmpcComponent::on_cycle() {
@@ -652,12 +659,6 @@ void NmpcComponent::publish_status(TimeNs t0, msg::NmpcHealth health, const std:
 }
 
 // ---- setpoints ----------------------------------------------------------------------
-
-void NmpcComponent::prediction_ellipsoid(TimeNs t, Mat3* q) const {
-  if (!have_prediction_) return;
-  const double tau = std::clamp(to_sec(t - prediction_t0_) / config_.nmpc.model.ts, 0.0, static_cast<double>(kN));
-  *q = prediction_.safe_ellipsoid[static_cast<size_t>(std::lround(tau))];
-}
 
 State NmpcComponent::sample_prediction(double tau, Input* u) const {
   const double ts = config_.nmpc.model.ts;
