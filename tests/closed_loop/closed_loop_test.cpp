@@ -65,6 +65,16 @@ TEST(ClosedLoop, TrackingMissionFliesTheEllipseBetweenTheWalls) {
   for (const TraceSample& q : r.trace)
     if (q.force_true.y() > 1.4 && std::abs(q.force_est.y() - q.force_true.y()) < 0.2) estimated = true;
   EXPECT_TRUE(estimated);
+  // The paper's window (issue 22): the reference's 15.8 s of motion, a cost no lower than
+  // flying the reference exactly takes and no higher than the whole run's, the RMS error
+  // below the worst; the trace carries the reference.
+  EXPECT_NEAR(r.window_s, 15.8, 0.02);
+  EXPECT_GT(r.window_ideal_cost, 20.0) << "1.5 m/s^2 held for about 7 s of the lap, and the turns";
+  EXPECT_GE(r.window_control_cost, 0.95 * r.window_ideal_cost);
+  EXPECT_LT(r.window_control_cost, r.control_cost);
+  EXPECT_GT(r.rms_path_error_m, 0.0);
+  EXPECT_LT(r.rms_path_error_m, r.max_path_error_m);
+  EXPECT_NEAR((r.trace.front().reference - Eigen::Vector3d(4, 0, 1.5)).norm(), 0.0, 1e-9) << "the start point";
 }
 
 TEST(ClosedLoop, BadSpecsFailClearly) {
