@@ -97,7 +97,7 @@ struct TrialResult {
   // Tracking mission, over the reference's motion window [start_s, start_s + duration]
   // only (the paper's measure; NaN without a reference): integral |a_cmd|^2 dt, the same
   // integral for flying the reference exactly in the force the vehicle met (|a_ref - f|^2:
-  // the least any controller can use), the RMS distance to the reference, the window (s).
+  // what holding the path costs), the RMS distance to the reference, the window (s).
   double window_control_cost = std::numeric_limits<double>::quiet_NaN();
   double window_ideal_cost = std::numeric_limits<double>::quiet_NaN();
   double rms_path_error_m = std::numeric_limits<double>::quiet_NaN();
