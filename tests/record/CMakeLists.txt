@@ -30,13 +30,14 @@ gtest_discover_tests(gust_mcap_tests)
 # `npm ci` from tests/record/mcap_reader/package-lock.json into this build folder (never
 # the source tree). Without node and npm the McapReference tests fail, naming what is
 # missing (they never skip).
-if(TARGET gust_bag AND TARGET gust_replay AND TARGET gust_record AND TARGET gust_sim)
+if(TARGET gust_bag AND TARGET gust_replay AND TARGET gust_record AND TARGET gust_sim AND TARGET gust_closed_loop)
   find_program(GUST_NODE node)
   find_program(GUST_NPM npm)
   set(mcap_reader_src ${CMAKE_CURRENT_SOURCE_DIR}/mcap_reader)
   set(mcap_reader_dir ${CMAKE_CURRENT_BINARY_DIR}/mcap_reader)
   add_executable(gust_mcap_tools_tests mcap_tools_test.cpp)
-  target_link_libraries(gust_mcap_tools_tests PRIVATE gust_record_lib gust_msgs GTest::gtest_main gust_warnings)
+  target_link_libraries(gust_mcap_tools_tests PRIVATE gust_record_lib gust_record_component gust_closed_loop gust_msgs
+    GTest::gtest_main gust_warnings)
   add_dependencies(gust_mcap_tools_tests gust_bag gust_replay gust_record gust_sim)
   if(GUST_NODE AND GUST_NPM)
     file(MAKE_DIRECTORY ${mcap_reader_dir})

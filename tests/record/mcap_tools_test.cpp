@@ -11,10 +11,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <thread>
 
 #include "../common/child_process.hpp"
+#include "gust/closed_loop/trial.hpp"
 #include "gust/record/mcap.hpp"
+#include "gust/record/recorder.hpp"
 #include "imu_bag.hpp"
 
 namespace gust::record {
@@ -212,6 +215,33 @@ TEST(McapTools, AKilledMcapRecorderLeavesEveryCompleteChunkReadable) {
 
 // ------------------------------------------------------------ the reference reader
 
+// The whole stack in lockstep (wind_corridor, the first `seconds` of its flight) with
+// every topic of the catalog recorded into a bag.
+std::string whole_stack_bag(const std::string& name, double seconds) {
+  std::string scenario = read_text(GUST_SOURCE_DIR "/config/scenarios/wind_corridor.yaml");
+  const size_t at = scenario.find("time_limit_s:");
+  EXPECT_NE(at, std::string::npos);
+  scenario.replace(at, scenario.find('\n', at) - at, "time_limit_s: " + std::to_string(seconds));
+  const std::string scenario_file = temp_path(name + ".yaml"), path = temp_path(name);
+  std::ofstream(scenario_file) << scenario;
+  closed_loop::TrialSpec spec;
+  spec.scenario_file = scenario_file;
+  spec.config_dir = GUST_SOURCE_DIR "/config";
+  spec.trace_period_s = 0.0;
+  std::unique_ptr<BagWriter> writer;
+  std::unique_ptr<Recorder> recorder;
+  spec.on_bus = [&](Bus& bus) {
+    BagWriterOptions wo;
+    wo.start_ns = bus.now();
+    writer = std::make_unique<BagWriter>(path, wo);
+    recorder = std::make_unique<Recorder>(bus, *writer, RecorderConfig{});
+  };
+  closed_loop::run_trial(spec);
+  EXPECT_TRUE(recorder && !recorder->failed());
+  if (writer) writer->close();
+  return path;
+}
+
 int run_node(const std::vector<std::string>& args, std::string* out) {
   if (std::string(GUST_NODE).empty()) {
     *out = "node or npm was not found when this build was configured: the reference reader (@mcap/core) "
@@ -262,6 +292,53 @@ TEST(McapReference, McapCoreReadsEveryRecordCrcIndexAndDecodesEveryChannel) {
   EXPECT_NE(out.find("\"firstLogTime\":\"10000000\",\"firstPublishTime\":\"10000000\",\"firstSequence\":0"),
             std::string::npos)
       << out;
+}
+
+TEST(McapReference, EveryTopicOfAWholeStackFlightDecodesToTheFieldsGustBagExports) {
+  // Every message of every topic: @mcap/core + the omgidl decoder on the converted file
+  // against `gust_bag export --format json` of the original bag, field by field.
+  const std::string bag = whole_stack_bag("stack.db", 5.0), mcap = temp_path("stack.mcap");
+  std::string out;
+  ASSERT_EQ(run({GUST_BAG, "convert", bag, mcap}, &out), 0) << out;
+  const BagInfo info = open_recording(bag)->info();
+  std::set<std::string> names;
+  for (const auto& t : info.topics) names.insert(t.name);
+  // The stack's own outputs are all there, not just the sensors.
+  for (const char* topic : {"imu", "rotor_speeds", "pose_measurement", "depth_points", "ground_truth", "odometry",
+                            "external_force", "occupancy_map", "goal", "reference_path", "planner_status", "corridor",
+                            "trajectory_setpoint", "nmpc_status", "nmpc_prediction"})
+    EXPECT_TRUE(names.count(topic)) << topic;
+  for (const auto& t : info.topics) {
+    SCOPED_TRACE(t.name);
+    if (t.message_count == 0) continue;
+    const std::string json = temp_path("stack_" + t.name + ".jsonl");
+    ASSERT_EQ(run({GUST_BAG, "export", bag, t.name, "--format", "json", "-o", json}, &out), 0) << out;
+    ASSERT_EQ(run_node({mcap, "--compare", t.name, json}, &out), 0) << out;
+    EXPECT_NE(out.find("\"topic\":\"" + t.name + "\",\"schema\":\"" + t.type_name + "\",\"compared\":" +
+                       std::to_string(t.message_count) + ","),
+              std::string::npos)
+        << out;
+    std::filesystem::remove(json);
+  }
+  for (const std::string& f : {bag, mcap}) std::filesystem::remove(f);
+}
+
+TEST(McapReference, TheFieldComparisonFindsADifference) {
+  // The comparison can fail: an export line with one field changed is named.
+  const std::string bag = temp_path("diff_in.db"), mcap = temp_path("diff.mcap"), json = temp_path("diff.jsonl");
+  testing::write_imu_bag(bag, 20);
+  std::string out;
+  ASSERT_EQ(run({GUST_BAG, "convert", bag, mcap}, &out), 0) << out;
+  ASSERT_EQ(run({GUST_BAG, "export", bag, "imu", "--format", "json", "-o", json}, &out), 0) << out;
+  ASSERT_EQ(run_node({mcap, "--compare", "imu", json}, &out), 0) << out;
+  std::string text = read_text(json);
+  const size_t line = text.find('\n') + 1;  // the second message
+  const size_t at = text.find("\"z\":", text.find("linear_acceleration", line));
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + 4, "1");
+  std::ofstream(json, std::ios::trunc) << text;
+  EXPECT_EQ(run_node({mcap, "--compare", "imu", json}, &out), 1) << out;
+  EXPECT_NE(out.find("'imu' message 1: linear_acceleration.z: gust_bag has 1"), std::string::npos) << out;
 }
 
 TEST(McapReference, GustReadsWhatMcapCoresWriterWrites) {

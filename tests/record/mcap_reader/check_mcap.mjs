@@ -7,6 +7,14 @@
 //     with its omgidl schema (@foxglove/omgidl-parser + omgidl-serialization). Prints one
 //     JSON line: counts per channel, chunk compressions, the decoded samples. Exit 1 with
 //     the error on stderr when anything fails.
+//   node check_mcap.mjs FILE.mcap --compare TOPIC EXPORT.jsonl
+//     Decodes every message of channel TOPIC (file order) with its omgidl schema and
+//     compares it, field by field and guided by the schema, with the same line of
+//     EXPORT.jsonl (`gust_bag export FILE TOPIC --format json`): float32 to the float,
+//     float64 and 64-bit integers exactly, enums by enumerator name, NaN/inf as null, the
+//     log time as receive_ns. Prints one JSON line (messages and scalar fields
+//     compared); exit 1 naming the message, field path and both values at the first
+//     difference.
 //   node check_mcap.mjs FILE.mcap --rewrite OUT.mcap
 //     Writes every schema, channel and message of FILE into OUT with @mcap/core's
 //     McapWriter (chunked, uncompressed), so Gust's reader can be checked on it.
@@ -28,8 +36,8 @@ function fail(what) {
   process.exit(1);
 }
 
-const [file, mode, out] = process.argv.slice(2);
-if (!file) fail("usage: check_mcap.mjs FILE.mcap [--rewrite OUT.mcap]");
+const [file, mode, out, exportFile] = process.argv.slice(2);
+if (!file) fail("usage: check_mcap.mjs FILE.mcap [--rewrite OUT.mcap | --compare TOPIC EXPORT.jsonl]");
 const bytes = new Uint8Array(readFileSync(file));
 const readable = {
   size: async () => BigInt(bytes.byteLength),
@@ -149,8 +157,102 @@ async function check() {
   );
 }
 
+// Schema-guided comparison of one decoded message with gust_bag's JSON of it.
+class Comparer {
+  constructor(defs) {
+    this.byName = new Map(defs.map((d) => [d.name, d]));
+    this.leaves = 0;
+  }
+  enumValue(enumType, name) {
+    const e = this.byName.get(enumType);
+    const m = e?.definitions.find((d) => d.isConstant && d.name === name);
+    return m === undefined ? undefined : Number(m.value);
+  }
+  scalar(f, exp, got, path) {
+    ++this.leaves;
+    const bad = (why) => `${path}: gust_bag has ${JSON.stringify(exp)}, @mcap/core decoded ${jsonable(got)}${why ? ` (${why})` : ""}`;
+    if (f.enumType) {
+      const v = this.enumValue(f.enumType, exp);
+      if (v === undefined) return bad(`no enumerator '${exp}' in ${f.enumType}`);
+      return v === Number(got) ? null : bad(`${exp} is ${v}`);
+    }
+    switch (f.type) {
+      case "string": case "wstring": case "bool": case "boolean":
+        return exp === got ? null : bad();
+      case "float32": case "float":
+        if (exp === null) return Number.isFinite(got) ? bad("null is NaN or inf") : null;
+        return Math.fround(Number(exp)) === got ? null : bad();
+      case "float64": case "double":
+        if (exp === null) return Number.isFinite(got) ? bad("null is NaN or inf") : null;
+        return Number(exp) === got ? null : bad();
+      default:  // integers: 64-bit ones decode as BigInt
+        if (typeof exp !== "number" && typeof exp !== "string") return bad("not a number");
+        return BigInt(exp) === BigInt(got) ? null : bad();
+    }
+  }
+  element(f, exp, got, path) {
+    return f.isComplex ? this.struct(f.type, exp, got, path) : this.scalar(f, exp, got, path);
+  }
+  struct(typeName, exp, got, path) {
+    const def = this.byName.get(typeName);
+    if (!def) return `${path}: type ${typeName} is not in the schema`;
+    if (!exp || typeof exp !== "object" || Array.isArray(exp)) return `${path}: gust_bag has ${JSON.stringify(exp)}, not a ${typeName}`;
+    const fields = def.definitions.filter((d) => !d.isConstant);
+    const names = fields.map((d) => d.name);
+    if (JSON.stringify(Object.keys(exp)) !== JSON.stringify(names))
+      return `${path}: gust_bag's fields ${JSON.stringify(Object.keys(exp))} are not the schema's ${JSON.stringify(names)}`;
+    for (const f of fields) {
+      const p = path ? `${path}.${f.name}` : f.name;
+      const e = exp[f.name], g = got[f.name];
+      if (f.isArray || f.isSequence) {
+        const ga = g === undefined ? undefined : Array.from(g);
+        if (!Array.isArray(e) || !ga || e.length !== ga.length)
+          return `${p}: gust_bag has ${Array.isArray(e) ? e.length : "no"} items, @mcap/core decoded ${ga ? ga.length : "none"}`;
+        for (let i = 0; i < e.length; ++i) {
+          const r = this.element(f, e[i], ga[i], `${p}[${i}]`);
+          if (r) return r;
+        }
+      } else {
+        const r = this.element(f, e, g, p);
+        if (r) return r;
+      }
+    }
+    return null;
+  }
+}
+
+async function compare(topic) {
+  const indexed = await McapIndexedReader.Initialize({ readable, decompressHandlers });
+  const channel = [...indexed.channelsById.values()].find((c) => c.topic === topic);
+  if (!channel) fail(`${file}: no channel '${topic}'`);
+  const schema = indexed.schemasById.get(channel.schemaId);
+  if (schema?.encoding !== "omgidl") fail(`${file}: channel '${topic}' has no omgidl schema`);
+  const defs = parseIDL(new TextDecoder().decode(schema.data));
+  const reader = new MessageReader(schema.name, defs);
+  const comparer = new Comparer(defs);
+  // 64-bit integers beyond 2^53 lose digits in JSON.parse: keep them as text.
+  const lines = readFileSync(exportFile, "utf8").split("\n").filter((l) => l.length > 0)
+    .map((l) => JSON.parse(l.replace(/([:\[,])(-?\d{16,})(?=[,\]}])/g, '$1"$2"')));
+  const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true });
+  stream.append(bytes);
+  let n = 0, record;
+  while ((record = stream.nextRecord())) {
+    if (record.type !== "Message" || record.channelId !== channel.id) continue;
+    if (n >= lines.length) fail(`${file}: '${topic}' has more messages than the ${lines.length} lines of ${exportFile}`);
+    const line = lines[n];
+    if (BigInt(line.receive_ns) !== record.logTime)
+      fail(`${file}: '${topic}' message ${n}: log time ${record.logTime}, gust_bag's receive_ns ${line.receive_ns}`);
+    const diff = comparer.struct(schema.name, line.msg, reader.readMessage(record.data), "");
+    if (diff) fail(`${file}: '${topic}' message ${n}: ${diff}`);
+    ++n;
+  }
+  if (n !== lines.length) fail(`${file}: '${topic}' has ${n} messages, ${exportFile} ${lines.length} lines`);
+  process.stdout.write(JSON.stringify({ file, topic, schema: schema.name, compared: n, fields: comparer.leaves }) + "\n");
+}
+
 try {
   if (mode === "--rewrite") await rewrite();
+  else if (mode === "--compare") await compare(out);
   else await check();
 } catch (e) {
   fail(`${file}: ${e.message}`);
