@@ -33,6 +33,32 @@ TEST(ClosedLoop, ProposedFliesThroughTheWindZoneToTheGoalDeterministically) {
   EXPECT_EQ(a.replans, b.replans);
 }
 
+// Determinism whatever ran before (issue 18): trials of other scenarios, methods and
+// seeds on the same thread leave nothing behind that changes the next flight, to the
+// last bit of its trace.
+TEST(ClosedLoop, ATrialFliesTheSameWhateverRanBeforeItOnTheSameThread) {
+  const TrialSpec target = wind_corridor(Method::kProposed, {0, 1.5, 0}, 3);
+  const TrialResult alone = run_trial(target);
+  TrialSpec tracking;
+  tracking.scenario_file = GUST_SOURCE_DIR "/config/scenarios/tracking_ellipse.yaml";
+  tracking.config_dir = GUST_SOURCE_DIR "/config";
+  tracking.zone_force = Eigen::Vector3d(0, 2.5, 0);
+  EXPECT_TRUE(run_trial(tracking).success);
+  EXPECT_TRUE(run_trial(wind_corridor(Method::kUnawareObserver, {0, 2.0, 0}, 2)).success);
+  const TrialResult after = run_trial(target);
+  EXPECT_EQ(alone.summary_json, after.summary_json);
+  ASSERT_EQ(alone.trace.size(), after.trace.size());
+  for (size_t i = 0; i < alone.trace.size(); ++i) {
+    const TraceSample &a = alone.trace[i], &b = after.trace[i];
+    ASSERT_EQ(a.t_s, b.t_s) << i;
+    ASSERT_EQ(a.position, b.position) << "t " << a.t_s;
+    ASSERT_EQ(a.velocity, b.velocity) << "t " << a.t_s;
+    ASSERT_EQ(a.a_cmd, b.a_cmd) << "t " << a.t_s;
+    ASSERT_EQ(a.force_est, b.force_est) << "t " << a.t_s;
+  }
+  EXPECT_EQ(alone.replans, after.replans);
+}
+
 // The paper's point: pushed by 2 m/s^2 toward the corridor walls, the force-aware stack
 // keeps a wider margin than the same stack ignoring the force (deterministic: seed 1).
 TEST(ClosedLoop, ForceAwarenessKeepsMoreClearanceThanTheUnawareBaseline) {

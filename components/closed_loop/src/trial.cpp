@@ -3,7 +3,6 @@
 #include <chrono>
 #include <deque>
 #include <cmath>
-#include <exception>
 #include <algorithm>
 #include <limits>
 #include <thread>
@@ -522,21 +521,11 @@ TrialResult run_trial_here(const TrialSpec& spec) {
 }  // namespace
 
 TrialResult run_trial(const TrialSpec& spec) {
-  // Each trial on a thread of its own, so nothing thread-local survives from an earlier
-  // trial. (The divergence once blamed on such state was the QP workspace read before it
-  // was written: tests/nmpc/qp_heap_test.cpp.)
-  std::optional<TrialResult> result;
-  std::exception_ptr error;
-  std::thread t([&] {
-    try {
-      result = run_trial_here(spec);
-    } catch (...) {
-      error = std::current_exception();
-    }
-  });
-  t.join();
-  if (error) std::rethrow_exception(error);
-  return *result;
+  // On the caller's thread: a trial gives the same flight whatever ran before it there
+  // (ClosedLoop.ATrialFliesTheSameWhateverRanBeforeItOnTheSameThread). An earlier
+  // divergence that a fresh thread per trial hid was the QP workspace read before it was
+  // written (tests/nmpc/qp_heap_test.cpp).
+  return run_trial_here(spec);
 }
 
 }  // namespace gust::closed_loop
