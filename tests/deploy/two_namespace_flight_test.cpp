@@ -287,10 +287,14 @@ TEST(TwoNamespaceFlight, ThroughADiscoveryServerWithoutMulticastReachTheGoal) {
   EXPECT_EQ(seen.multicast_udp_frames, 0) << "UDP datagrams to multicast groups crossed the veth";
 }
 
-// Disabled: run once after the security merge, the healthchecks of nmpc and sim failed
-// with security on (the nmpc check: "SECURITY Error: Cannot find remote reader ...
-// encode_writer_submessage"), and the secure demo flight aborts in Fast DDS 2.9
-// (tests/security/secure_flight_test.cpp). Issue 18.
+// The two-host flight with DDS-Security on (domain 105): the goal's bytes and the topic
+// names never cross the veth in plaintext.
+// Disabled (issue 18): since the governance protects submessages only (the Fast DDS 2.9
+// abort of the secure demo flight is gone), the flight no longer aborts, but nothing the
+// sim publishes arrives, even on its own host: gust_sim's SIM_FINISHED is acknowledged by 0
+// sim_events readers, the force estimator receives 0 imu, and no process logs a security
+// error. The profile here is config/dds/network.xml (UDPv4 only); the secure demo flight,
+// on the default transports (shared memory + UDP), passes.
 TEST(TwoNamespaceFlight, DISABLED_WithSecurityTheFlightReachesTheGoalAndTheVethCarriesNoPlaintext) {
   const std::string keystore = gust::testing::make_keystore("deploy_secure_keystore");
   Plaintext seen;

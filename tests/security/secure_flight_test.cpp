@@ -19,14 +19,12 @@ using gust::testing::json_field;
 using gust::testing::sim_summary;
 using gust::testing::tail;
 
-// DISABLED: the first run (issue 18) flew with every process authenticated and setpoints
-// accepted from 'nmpc', then gust_sim aborted inside Fast DDS 2.9:
-//   RTPSStatisticsMessages.hpp:100: add_statistics_submessage: Assertion
-//   `msg->max_size >= msg->length + statistics_submessage_length' failed.
-// (an RTPS message grown by the encryption of a large sample, depth_points or a map,
-// beyond the transport's maximum). Likely fix, not yet tried: a smaller maxMessageSize in
-// the participant profile when security is on, so encrypted messages still fit.
-TEST(SecureFlight, DISABLED_TheDemoFliesToTheGoalWithSecurityOn) {
+// Issue 18: with RTPS-message-level protection (governance rtps_protection_kind ENCRYPT),
+// gust_sim aborted inside Fast DDS 2.9 (RTPSStatisticsMessages.hpp: add_statistics_submessage:
+// `msg->max_size >= msg->length + statistics_submessage_length'): 2.9 does not reserve room
+// for the RTPS-level encoding of a full message. scripts/security's governance protects
+// each submessage (metadata and data ENCRYPT) and not the whole message.
+TEST(SecureFlight, TheDemoFliesToTheGoalWithSecurityOn) {
   const std::string keys = gust::testing::make_keystore("secure_flight_keystore");
   const std::string logs = std::filesystem::absolute("secure_flight_logs").string();
   std::filesystem::remove_all(logs);
