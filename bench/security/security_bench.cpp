@@ -70,7 +70,7 @@ Figures run(const std::string& keystore, size_t bytes, int samples, double rate_
     const double us = static_cast<double>(gust::wall_clock_ns() - m.header().stamp_ns()) / 1e3;
     std::lock_guard<std::mutex> lock(mutex);
     latencies.push_back(us);
-  });
+  }, gust::QosClass::kCommand);  // the writer's QoS: a latched reader never matches a volatile writer
   auto pub = writer_bus.advertise<gust::msg::OccupancyMap>("occupancy_map", gust::QosClass::kCommand);
   std::atomic<bool> stop{false};
   std::thread reader([&] { reader_bus.spin(&stop); });
