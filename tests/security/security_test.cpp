@@ -242,6 +242,16 @@ TEST(SecurityScript, WritesOnePermissionsFilePerIdentityWithLeastPrivilege) {
   EXPECT_NE(read(keys + "/nmpc/cert.pem"), cert);
   EXPECT_NE(std::system(("'" GUST_SOURCE_DIR "/scripts/security' '" + keys + "' --identities pilot 2> /dev/null").c_str()),
             0);
+  // --help prints the usage and writes nothing; an option where the folder goes is refused.
+  const std::string script = GUST_SOURCE_DIR "/scripts/security";
+  ChildProcess help({script, "--help"}, "security_script_help.log");
+  EXPECT_EQ(help.wait(10.0), 0);
+  EXPECT_NE(help.output().find("scripts/security DIR [--days N]"), std::string::npos) << help.output();
+  EXPECT_FALSE(std::filesystem::exists("--help"));
+  ChildProcess option_first({script, "--days", "3"}, "security_script_option_first.log");
+  EXPECT_EQ(option_first.wait(10.0), 2);
+  EXPECT_NE(option_first.output().find("the first argument is the keystore folder, got '--days'"), std::string::npos)
+      << option_first.output();
 }
 
 }  // namespace
