@@ -293,8 +293,9 @@ TEST(TwoNamespaceFlight, ThroughADiscoveryServerWithoutMulticastReachTheGoal) {
 // abort of the secure demo flight is gone), the flight no longer aborts, but nothing the
 // sim publishes arrives, even on its own host: gust_sim's SIM_FINISHED is acknowledged by 0
 // sim_events readers, the force estimator receives 0 imu, and no process logs a security
-// error. The profile here is config/dds/network.xml (UDPv4 only); the secure demo flight,
-// on the default transports (shared memory + UDP), passes.
+// error. The same processes with the same keystore and config/dds/network.xml in the host's
+// own network namespace, the sim and the goal joining 4 s after the others as here, do fly
+// (tried by hand): what differs is the network namespaces.
 TEST(TwoNamespaceFlight, DISABLED_WithSecurityTheFlightReachesTheGoalAndTheVethCarriesNoPlaintext) {
   const std::string keystore = gust::testing::make_keystore("deploy_secure_keystore");
   Plaintext seen;
