@@ -3,7 +3,7 @@
 // scripts/security's governance sets it), for 1 KB and 1 MB samples.
 //
 // Two DdsBus participants in this process on DDS domain 109 over UDP on the loopback
-// (config/dds/local.xml): the "replay" identity publishes OccupancyMap samples (the
+// (config/dds/local.xml, intra-process delivery off for both): the "replay" identity publishes OccupancyMap samples (the
 // payload in octomap_binary, the send time in header.stamp_ns), the "record" identity
 // receives them; latency = receive time - send time (one clock), CPU = this process's
 // CPU time over the run (both participants, every Fast DDS thread) per sample.
@@ -19,6 +19,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -50,10 +52,27 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
 }
 
+// config/dds/local.xml with intra-process delivery off: Fast DDS hands samples between
+// two plain participants of one process without the transport, but secure ones always go
+// through it, so with it on the comparison would be in-process against UDP.
+std::string g_profile;
+
+bool write_profile(const std::string& path) {
+  std::ifstream in(GUST_SOURCE_DIR "/config/dds/local.xml");
+  std::string xml{std::istreambuf_iterator<char>(in), {}};
+  const std::string root = "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">";
+  const size_t at = xml.find(root);
+  if (at == std::string::npos) return false;
+  xml.insert(at + root.size(), "\n  <library_settings><intraprocess_delivery>OFF</intraprocess_delivery></library_settings>");
+  std::ofstream out(path);
+  out << xml;
+  return static_cast<bool>(out);
+}
+
 gust::DdsBusOptions options(const std::string& keystore, const std::string& identity) {
   gust::DdsBusOptions o;
   o.domain_id = 109;
-  o.profile_file = GUST_SOURCE_DIR "/config/dds/local.xml";
+  o.profile_file = g_profile;
   o.participant_name = "gust_bench_security_" + identity;
   o.security_dir = keystore;
   o.security_identity = keystore.empty() ? "" : identity;
@@ -129,6 +148,11 @@ int main(int argc, char** argv) {
   const std::string cmd = "'" GUST_SOURCE_DIR "/scripts/security' '" + keystore + "' --identities 'replay record' > /dev/null";
   if (std::system(cmd.c_str()) != 0) {
     std::fprintf(stderr, "gust_bench_security: scripts/security failed\n");
+    return 1;
+  }
+  g_profile = keystore + "/profile.xml";
+  if (!write_profile(g_profile)) {
+    std::fprintf(stderr, "gust_bench_security: cannot write %s from config/dds/local.xml\n", g_profile.c_str());
     return 1;
   }
   struct Case {
