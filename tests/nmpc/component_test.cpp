@@ -114,6 +114,13 @@ msg::Corridor one_box_corridor(const msg::ReferencePath& path, const msg::Polyto
 }
 
 // Sim + NMPC on one lockstep bus, odometry = ground truth.
+// The cycle's wall-time budget is not what these tests check: on a loaded machine a
+// preempted cycle passes 25 ms and the status turns DEGRADED.
+NmpcComponentConfig untimed(NmpcComponentConfig c) {
+  c.cycle_budget_ms = 1000.0;
+  return c;
+}
+
 struct Loop {
   LockstepBus bus;
   sim::SimComponent sim;
@@ -131,7 +138,7 @@ struct Loop {
   TimeNs last_force = -kNsPerSec;
 
   explicit Loop(const sim::Scenario& s, const NmpcComponentConfig& config = {})
-      : sim(bus, s, sim::SimComponentConfig{}), nmpc(bus, config) {
+      : sim(bus, s, sim::SimComponentConfig{}), nmpc(bus, untimed(config)) {
     odom_pub = bus.advertise<msg::Odometry>("odometry");
     force_pub = bus.advertise<msg::ExternalForce>("external_force");
     path_pub = bus.advertise<msg::ReferencePath>("reference_path");
