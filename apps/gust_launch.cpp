@@ -4,6 +4,7 @@
 //   gust_launch config/launch/demo.yaml --set sim.args+=[--seed,3] --set record.enabled=false
 //   gust_launch config/launch/demo.yaml --dry-run             print the commands only
 //   gust_launch config/launch/demo.yaml --security build/keystore   DDS-Security on (scripts/security)
+//   gust_launch config/launch/demo.yaml --wire ros2           every process on ROS 2 names (docs/ros2.md)
 // Every line a process prints comes out as "[name] line"; the supervisor's own as
 // "[launch] ...". Exit code: the ends_launch process's (the sim), non-zero when a required
 // process fails for good, 128 + signal after SIGINT/SIGTERM, 2 for a bad launch file.
@@ -70,6 +71,11 @@ int main(int argc, char** argv) {
   CLI::Option* security_option = cli.add_option("--security", security,
                  "DDS-Security keystore (scripts/security) given to every app as --security DIR (default: the "
                  "file's security key; apps also read $GUST_SECURITY_DIR)");
+  std::string wire;
+  cli.add_option("--wire", wire,
+                 "wire naming of every process: gust or ros2 (given to them as GUST_WIRE; default: $GUST_WIRE, "
+                 "else gust)")
+      ->check(CLI::IsMember({"gust", "ros2"}));
   cli.add_option("--log-dir", log_dir, "also write <name>.log per process and launch.log (everything) here");
   cli.add_option("--set", overrides,
                  "override before loading: NAME.KEY=VALUE (YAML value), NAME.args+=VALUE (append), KEY=VALUE; "
@@ -82,6 +88,8 @@ int main(int argc, char** argv) {
   cli.set_version_flag("--version", std::string("gust_launch ") + gust::version_string());
   if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
 
+  // The processes inherit the environment: GUST_WIRE is every app's --wire default.
+  if (!wire.empty()) setenv("GUST_WIRE", wire.c_str(), 1);
   gust::launch::LaunchConfig config;
   std::vector<gust::launch::ProcessSpec> specs;
   try {

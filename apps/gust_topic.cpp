@@ -1,9 +1,11 @@
 // gust_topic: look at and poke the topics of a running Gust system.
-//   gust_topic list                       topics and types seen on the domain
+//   gust_topic list                       topics and types seen on the domain, in either
+//                                         wire naming (gust, ros2: see --wire), with Gust's name
 //   gust_topic echo imu [--count N]       samples as YAML documents
 //   gust_topic hz imu                     receive rate
 //   gust_topic pub goal '{x: 10, y: 0, z: 1.2}' [--rate HZ --count N] [--keep] [--strength S]
-// Relative topic names take the vehicle namespace (--vehicle, default uav1).
+// Relative topic names take the vehicle namespace (--vehicle, default uav1); echo, hz and
+// pub use the naming of --wire (GUST_WIRE): `--wire ros2 echo imu` reads "rt/uav1/imu".
 // Under a Fast DDS discovery server (ROS_DISCOVERY_SERVER) it is a super client of it, so
 // `list` sees every writer and reader of the domain, as with multicast discovery.
 #include <yaml-cpp/yaml.h>
@@ -51,8 +53,9 @@ const MessageType* resolve_type(DdsBus& bus, const std::string& topic, double wa
   while (std::chrono::steady_clock::now() < deadline) {
     bus.spin_once(100 * gust::kNsPerMs);
     for (const auto& d : bus.discovered_topics()) {
-      if (d.name != full) continue;
-      if (const MessageType* t = gust::msgs::find_message_type(d.type)) return t;
+      const auto gust_name = gust::gust_name_from_wire(d.name, d.type);
+      if (!gust_name || gust_name->topic != full || gust_name->naming != bus.options().wire) continue;
+      if (const MessageType* t = gust::msgs::find_message_type(gust_name->type)) return t;
       throw std::runtime_error("topic '" + full + "' carries type " + d.type + ", which this build does not know");
     }
   }
@@ -79,8 +82,19 @@ int cmd_list(DdsBus& bus, const Args& a, const std::atomic<bool>& stop) {
     std::cout << "no topics seen on domain " << a.app.domain << " in " << a.duration_s << " s\n";
     return 0;
   }
-  for (const auto& t : topics)
-    std::printf("%-32s %-28s writers=%d readers=%d\n", t.name.c_str(), t.type.c_str(), t.writers, t.readers);
+  // Both namings: the wire name and type, then which naming it is and, for a Gust topic
+  // under ROS 2's names, the Gust name it stands for.
+  for (const auto& t : topics) {
+    const auto gust_name = gust::gust_name_from_wire(t.name, t.type);
+    std::string naming = "wire=other";
+    if (gust_name) {
+      naming = std::string("wire=") + gust::to_string(gust_name->naming);
+      if (gust_name->naming == gust::WireNaming::kRos2 && gust::msgs::find_message_type(gust_name->type))
+        naming += " gust=" + gust_name->topic + " " + gust_name->type;
+    }
+    std::printf("%-32s %-28s writers=%d readers=%d %s\n", t.name.c_str(), t.type.c_str(), t.writers, t.readers,
+                naming.c_str());
+  }
   return 0;
 }
 

@@ -5,6 +5,7 @@ add_library(gust_core
   src/config.cpp
   src/lockstep_bus.cpp
   src/log.cpp
+  src/wire_naming.cpp
 )
 target_include_directories(gust_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gust_core PUBLIC Eigen3::Eigen spdlog::spdlog PRIVATE yaml-cpp gust_warnings)

@@ -60,4 +60,30 @@ TEST(GustTopic, HzMeasuresThePublishRate) {
   EXPECT_LT(rate, 60.0) << out;
 }
 
+// Issue 17 (domain 121, the ROS 2 range): a goal published with --wire ros2 is listed under
+// its ROS 2 names with the Gust name beside them, and echoed by a --wire ros2 reader
+// (GUST_WIRE=ros2 in the environment, as a launch file's processes inherit it).
+TEST(GustTopic, ListShowsRos2NamedTopicsWithTheirGustNames) {
+  ChildProcess pub({GUST_TOPIC, "--domain", "121", "--dds-profile", kProfile, "--wire", "ros2", "pub", "goal",
+                    "{id: 7, x: 3.5, y: -1, z: 1.5}", "--rate", "2", "--count", "120"},
+                   "topic_pub_ros2.log");
+  ChildProcess list({GUST_TOPIC, "--domain", "121", "--dds-profile", kProfile, "list", "--duration", "4"},
+                    "topic_list_ros2.log");
+  ASSERT_EQ(list.wait(30.0), 0) << list.output();
+  EXPECT_NE(list.output().find("rt/uav1/goal"), std::string::npos) << list.output();
+  EXPECT_NE(list.output().find("gust_msgs::msg::dds_::Goal_"), std::string::npos) << list.output();
+  EXPECT_NE(list.output().find("wire=ros2 gust=uav1/goal gust::msg::Goal"), std::string::npos) << list.output();
+  ChildProcess echo({"/usr/bin/env", "GUST_WIRE=ros2", GUST_TOPIC, "--domain", "121", "--dds-profile", kProfile,
+                     "echo", "goal", "--count", "1", "--timeout", "40"},
+                    "topic_echo_ros2.log");
+  ASSERT_EQ(echo.wait(45.0), 0) << echo.output();
+  EXPECT_NE(echo.output().find("id: 7\nx: 3.5\ny: -1\nz: 1.5\n"), std::string::npos) << echo.output();
+}
+
+TEST(GustTopic, AnUnknownWireNamingIsACommandLineError) {
+  ChildProcess list({GUST_TOPIC, "--wire", "ros", "list"}, "topic_bad_wire.log");
+  EXPECT_EQ(list.wait(20.0), 2) << list.output();
+  EXPECT_NE(list.output().find("--wire"), std::string::npos) << list.output();
+}
+
 }  // namespace

@@ -1,4 +1,4 @@
-add_executable(gust_core_tests config_test.cpp dead_band_test.cpp)
+add_executable(gust_core_tests config_test.cpp dead_band_test.cpp wire_naming_test.cpp)
 target_link_libraries(gust_core_tests PRIVATE gust_core GTest::gtest_main gust_warnings)
 gtest_discover_tests(gust_core_tests)
 

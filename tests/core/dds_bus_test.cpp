@@ -165,6 +165,49 @@ TEST(DdsBus, UnderADiscoveryServerAToolSeesEveryEndpoint) {
   unsetenv("ROS_DISCOVERY_SERVER");
 }
 
+// Issue 17: a process started with --wire ros2 is on the wire under ROS 2's names
+// (domain 120, the ROS 2 range of tests/README.md): a gust-named bus sees its topics as
+// "rt/uav1/..." of "gust_msgs::msg::dds_::<Type>_", and a ros2-named bus exchanges samples
+// with it (same CDR, the type support registered under the ROS name).
+TEST(DdsBus, AProcessStartedWithWireRos2IsSeenUnderTheRosNames) {
+  ChildProcess peer({GUST_DDS_PEER, "--domain", "120", "--dds-profile", GUST_SOURCE_DIR "/config/dds/local.xml",
+                     "--mode", "echo", "--wire", "ros2"},
+                    "dds_peer_ros2.log");
+  DdsBus observer(options(120));
+  DdsBusOptions ros_options = options(120);
+  ros_options.wire = WireNaming::kRos2;
+  DdsBus bus(ros_options);
+  auto seen = [&](const std::string& name, const std::string& type) {
+    for (const auto& t : observer.discovered_topics())
+      if (t.name == name && t.type == type && t.writers + t.readers > 0) return true;
+    return false;
+  };
+  EXPECT_TRUE(spin_for(observer, 15.0, [&] {
+    return seen("rt/uav1/pong", "gust_msgs::msg::dds_::TrajectorySetpoint_") &&
+           seen("rt/uav1/ping", "gust_msgs::msg::dds_::TrajectorySetpoint_") &&
+           seen("rt/uav1/goal", "gust_msgs::msg::dds_::Goal_");
+  })) << peer.output();
+  for (const auto& t : observer.discovered_topics()) {
+    EXPECT_NE(t.name, "uav1/pong") << "the peer also used Gust's naming";
+    EXPECT_TRUE(gust_name_from_wire(t.name, t.type)) << t.name << " " << t.type;
+  }
+  EXPECT_EQ(bus.wire_topic("uav1/ping", message_type<msg::TrajectorySetpoint>()), "rt/uav1/ping");
+
+  auto ping = bus.advertise<msg::TrajectorySetpoint>("ping");
+  std::vector<double> got;
+  bus.subscribe<msg::TrajectorySetpoint>("pong", [&](const msg::TrajectorySetpoint& m) { got.push_back(m.position().x()); });
+  ASSERT_TRUE(spin_for(bus, 15.0, [&] { return ping.matched() > 0; })) << peer.output();
+  spin_for(bus, 0.5, [] { return false; });
+  for (int i = 0; i < 5; ++i) {
+    msg::TrajectorySetpoint s;
+    s.position().x(i);
+    ping.publish(s);
+    spin_for(bus, 0.02, [] { return false; });
+  }
+  ASSERT_TRUE(spin_for(bus, 10.0, [&] { return got.size() >= 5; })) << "got " << got.size();
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(got[i], 1000.0 + i);
+}
+
 TEST(DdsBus, AMalformedDiscoveryServerListIsRejectedWithTheValue) {
   setenv("ROS_DISCOVERY_SERVER", "10.0.0.1:99999", 1);
   DdsBusOptions o = options(17);

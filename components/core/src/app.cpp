@@ -50,6 +50,12 @@ void add_common_options(CLI::App& app, AppOptions* o, bool with_config) {
       ->envname("GUST_SECURITY_DIR");
   app.add_option("--identity", o->identity,
                  "DDS-Security identity in the keystore (default: the app's name; gust_topic: mission)");
+  app.add_option("--wire", o->wire,
+                 "topic and type names on the wire: gust (uav1/imu, gust::msg::Imu) or ros2 (rt/uav1/imu, "
+                 "gust_msgs::msg::dds_::Imu_, for ROS 2 tools; docs/ros2.md); default: $GUST_WIRE, else gust")
+      ->envname("GUST_WIRE")
+      ->check(CLI::IsMember({"gust", "ros2"}))
+      ->capture_default_str();
   app.set_version_flag("--version", std::string(app.get_name()) + " " + version_string());
 }
 
@@ -61,6 +67,7 @@ DdsBusOptions make_dds_options(const AppOptions& o, const std::string& participa
   d.participant_name = participant_name + "@" + o.vehicle;
   if (!o.identity.empty() && o.security.empty())
     throw ConfigError("--identity " + o.identity + " needs --security DIR (or GUST_SECURITY_DIR)");
+  d.wire = parse_wire_naming(o.wire, "--wire");
   d.security_dir = o.security;
   if (!o.security.empty()) d.security_identity = o.identity.empty() ? default_identity(participant_name) : o.identity;
   return d;

@@ -243,8 +243,10 @@ struct DdsBus::Impl : public dds::DomainParticipantListener {
     note(info.info.topicName().to_string(), info.info.typeName().to_string(), 0, d);
   }
 
+  WireNaming wire = WireNaming::kGust;
+
   dds::Topic* topic_for(const TopicSpec& spec) {
-    const std::string tname = spec.type->name;
+    const std::string tname = wire_type_name(spec.type->name, wire);
     if (!types.count(tname)) {
       dds::TypeSupport ts(spec.type->make_dds_type());
       // Do not announce TypeObjects in discovery: Fast DDS 2.9 fails to build a dynamic
@@ -253,7 +255,7 @@ struct DdsBus::Impl : public dds::DomainParticipantListener {
       // Peers match on type names, which every Gust process shares.
       ts->auto_fill_type_object(false);
       ts->auto_fill_type_information(false);
-      if (ts.register_type(participant) != ReturnCode_t::RETCODE_OK)
+      if (ts.register_type(participant, tname) != ReturnCode_t::RETCODE_OK)
         throw std::runtime_error("DdsBus: cannot register type " + tname);
       types.emplace(tname, ts);
     }
@@ -266,8 +268,9 @@ struct DdsBus::Impl : public dds::DomainParticipantListener {
     }
     dds::TopicQos tq = dds::TOPIC_QOS_DEFAULT;
     apply_ownership(*spec.type, &tq);
-    dds::Topic* t = participant->create_topic(spec.name, tname, tq);
-    if (!t) throw std::runtime_error("DdsBus: cannot create topic '" + spec.name + "'");
+    const std::string wire_name = wire_topic_name(spec.name, spec.type->name, wire);
+    dds::Topic* t = participant->create_topic(wire_name, tname, tq);
+    if (!t) throw std::runtime_error("DdsBus: cannot create topic '" + wire_name + "'");
     topics.emplace(spec.name, t);
     return t;
   }
@@ -275,6 +278,7 @@ struct DdsBus::Impl : public dds::DomainParticipantListener {
 
 DdsBus::DdsBus(const DdsBusOptions& options)
     : Bus(options.vehicle), options_(options), impl_(std::make_unique<Impl>()) {
+  impl_->wire = options.wire;
   if (options.domain_id < 0 || options.domain_id > 232)
     throw std::runtime_error("DDS domain id " + std::to_string(options.domain_id) +
                              " is out of range: allowed 0..232");
@@ -347,6 +351,10 @@ TimeNs DdsBus::now() const { return wall_clock_ns(); }
 void DdsBus::timer(TimeNs period, std::function<void()> handler) {
   if (period <= 0) throw std::invalid_argument("DdsBus::timer: period must be > 0");
   impl_->timers.push_back(Impl::TimerEntry{steady_ns() + period, period, std::move(handler)});
+}
+
+std::string DdsBus::wire_topic(const std::string& resolved_topic, const MessageType& type) const {
+  return wire_topic_name(resolved_topic, type.name, options_.wire);
 }
 
 std::string DdsBus::denied_by_permissions(const std::string& action) const {

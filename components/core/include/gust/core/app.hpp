@@ -24,6 +24,7 @@ struct AppOptions {
   std::string log_level = "info";
   std::string security;          // --security DIR (else $GUST_SECURITY_DIR): DDS-Security keystore
   std::string identity;          // --identity NAME: its identity (default: the app's, see below)
+  std::string wire = "gust";     // --wire gust|ros2 (else $GUST_WIRE): topic/type naming on the wire
 };
 
 const char* version_string();
@@ -33,12 +34,14 @@ const char* version_string();
 //   if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 
-// --config, --vehicle, --domain, --dds-profile, --log-level, --security, --identity, --version.
+// --config, --vehicle, --domain, --dds-profile, --log-level, --security, --identity, --wire,
+// --version.
 void add_common_options(CLI::App& app, AppOptions* options, bool with_config = true);
 
 // The bus options of app `participant_name` ("gust_nmpc"). With --security the
 // identity is --identity or the app's name without "gust_" (gust_topic: "mission");
-// --identity without --security throws ConfigError (exit 2 in run_main).
+// --identity without --security throws ConfigError (exit 2 in run_main). --wire gives
+// DdsBusOptions::wire (gust/core/wire_naming.hpp).
 DdsBusOptions make_dds_options(const AppOptions& options, const std::string& participant_name);
 
 // The DDS-Security identity of an app: "gust_nmpc" -> "nmpc", "gust_topic" -> "mission".

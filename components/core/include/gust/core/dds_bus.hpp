@@ -9,7 +9,11 @@
 // exclusive ownership (Bus: Ownership) sets EXCLUSIVE_OWNERSHIP on its topic, readers
 // and writers, OWNERSHIP_STRENGTH (TopicSpec::ownership_strength) on writers and its
 // ownership_deadline as DEADLINE on readers and writers.
-// Topic names are put under the vehicle namespace ("uav1/imu").
+// Topic names are put under the vehicle namespace ("uav1/imu"); `wire` chooses how topics
+// and types are named on the wire (gust/core/wire_naming.hpp): kGust "uav1/imu" of type
+// "gust::msg::Imu", kRos2 "rt/uav1/imu" of type "gust_msgs::msg::dds_::Imu_" (ROS 2's
+// naming; the type support is registered under that name, the CDR layout is the same).
+// Topics of standard ROS 2 types ("sensor_msgs::msg::dds_::Imu_") are "rt/..." in both.
 // Listener threads only move samples into a queue; spin() is the executor: it runs
 // every handler and timer, in order, on the calling thread. now() is the wall clock
 // (system_clock, ns since the Unix epoch), so stamps are comparable across hosts.
@@ -41,6 +45,7 @@
 
 #include "gust/core/bus.hpp"
 #include "gust/core/dds_security.hpp"
+#include "gust/core/wire_naming.hpp"
 
 namespace gust {
 
@@ -52,6 +57,7 @@ struct DdsBusOptions {
   std::string security_dir;          // DDS-Security keystore; "" -> security off
   std::string security_identity;     // the identity folder in security_dir (required with it)
   bool discover_all_endpoints = false;  // under a discovery server: a super client (tools)
+  WireNaming wire = WireNaming::kGust;  // topic and type names on the wire
 };
 
 
@@ -81,9 +87,12 @@ class DdsBus final : public Bus {
   int spin_once(TimeNs max_wait);
   void stop();
 
-  // Topics seen on the domain through discovery (remote and local endpoints).
+  // Topics seen on the domain through discovery (remote and local endpoints), with their
+  // names as on the wire (gust_name_from_wire gives Gust's names of either naming).
   std::vector<DiscoveredTopic> discovered_topics() const;
   const DdsBusOptions& options() const { return options_; }
+  // The wire name of a resolved topic carrying `type` (wire_topic_name with options().wire).
+  std::string wire_topic(const std::string& resolved_topic, const MessageType& type) const;
 
   struct Impl;
 
