@@ -1,0 +1,39 @@
+# ROS 2 on the wire (issue 17): ros2/gust_msgs, gust_ros2_bridge, and a peer of another DDS
+# vendor (Cyclone DDS). DDS domain ids 120-129 (tests/README.md).
+
+# ros2/gust_msgs is generated from idl/ and checked in: it must be up to date.
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_Interpreter_FOUND)
+  message(FATAL_ERROR "tests/ros2_bridge needs python3 for scripts/gen-ros2-msgs: run scripts/setup")
+endif()
+add_test(NAME Ros2GustMsgs.CheckedInFilesAreUpToDateWithTheIdl
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/gen-ros2-msgs --check)
+
+# The shipped .msg files as ROS 2 puts them on the wire (gust_msgs::msg::dds_::<Type>_),
+# compiled with fastddsgen here and with Cyclone's idlc for the peer below.
+file(GLOB GUST_ROS2_MSG_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/ros2/gust_msgs/msg/*.msg)
+set(GUST_ROS2_WIRE_DIR ${CMAKE_CURRENT_BINARY_DIR}/gust_msgs_wire)
+set(GUST_ROS2_WIRE_IDL ${GUST_ROS2_WIRE_DIR}/gust_msgs_wire.idl)
+file(MAKE_DIRECTORY ${GUST_ROS2_WIRE_DIR})
+add_custom_command(
+  OUTPUT ${GUST_ROS2_WIRE_IDL}
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/gen-ros2-msgs --dds-idl ${GUST_ROS2_WIRE_IDL}
+  DEPENDS ${GUST_ROS2_MSG_FILES} ${CMAKE_SOURCE_DIR}/scripts/gen-ros2-msgs
+  COMMENT "gen-ros2-msgs: ros2/gust_msgs/msg as ROS 2 puts it on the wire"
+  VERBATIM)
+set(wire_sources ${GUST_ROS2_WIRE_DIR}/gust_msgs_wire.cxx ${GUST_ROS2_WIRE_DIR}/gust_msgs_wirePubSubTypes.cxx)
+add_custom_command(
+  OUTPUT ${wire_sources}
+  COMMAND ${FASTDDSGEN} -cs -replace -d ${GUST_ROS2_WIRE_DIR} ${GUST_ROS2_WIRE_IDL}
+  DEPENDS ${GUST_ROS2_WIRE_IDL}
+  WORKING_DIRECTORY ${GUST_ROS2_WIRE_DIR}
+  COMMENT "fastddsgen: the gust_msgs wire types"
+  VERBATIM)
+add_library(gust_ros2_wire_types ${wire_sources})
+target_include_directories(gust_ros2_wire_types SYSTEM PUBLIC ${GUST_ROS2_WIRE_DIR})
+target_link_libraries(gust_ros2_wire_types PUBLIC fastcdr fastrtps)
+
+add_executable(gust_ros2_msgs_tests gust_msgs_layout_test.cpp)
+target_link_libraries(gust_ros2_msgs_tests PRIVATE gust_msgs gust_ros2_wire_types fastrtps GTest::gtest_main
+  gust_warnings)
+gtest_discover_tests(gust_ros2_msgs_tests)
