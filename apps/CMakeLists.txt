@@ -75,3 +75,7 @@ if(TARGET gust_viz_component AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gust_viz.cpp
   gust_app(gust_viz gust_viz.cpp)
   target_link_libraries(gust_viz PRIVATE gust_viz_component)
 endif()
+if(TARGET gust_ros2_bridge_component)
+  gust_app(gust_ros2_bridge gust_ros2_bridge.cpp)
+  target_link_libraries(gust_ros2_bridge PRIVATE gust_ros2_bridge_component)
+endif()

@@ -31,3 +31,25 @@ target_link_libraries(gust_idl PUBLIC fastcdr fastrtps)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   set_target_properties(gust_idl PROPERTIES CXX_STANDARD 17)
 endif()
+
+# gust_fastddsgen_library(NAME IDL_FILE OUT_DIR): a library of the C++ fastddsgen makes of
+# one more IDL file (without type objects; the ROS 2 types of components/ros2_bridge and
+# tests/ros2_bridge), compiled as gust_idl is.
+function(gust_fastddsgen_library name idl out)
+  get_filename_component(base ${idl} NAME_WE)
+  file(MAKE_DIRECTORY ${out})
+  set(sources ${out}/${base}.cxx ${out}/${base}PubSubTypes.cxx)
+  add_custom_command(
+    OUTPUT ${sources}
+    COMMAND ${FASTDDSGEN} -cs -replace -d ${out} ${idl}
+    DEPENDS ${idl}
+    WORKING_DIRECTORY ${out}
+    COMMENT "fastddsgen: ${base}.idl"
+    VERBATIM)
+  add_library(${name} ${sources})
+  target_include_directories(${name} SYSTEM PUBLIC ${out})
+  target_link_libraries(${name} PUBLIC fastcdr fastrtps)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    set_target_properties(${name} PROPERTIES CXX_STANDARD 17)
+  endif()
+endfunction()

@@ -51,6 +51,7 @@ std::vector<AppCli> apps() {
       {"gust_nmpc", {}, {}},
       {"gust_record", {"-o", out}, {}},
       {"gust_viz", {}, {}},
+      {"gust_ros2_bridge", {}, {}},
       {"gust_replay", {kScenario, "--lockstep"}, {}, false},
       {"gust_topic", {}, {"list"}, false},
       {"gust_launch", {kLaunch, "--dry-run"}, {}, false},
@@ -131,6 +132,13 @@ TEST_F(AppCliErrors, ADomainOutOfRangeExitsTwoNamingIt) {
     ++checked;
   }
   EXPECT_GE(checked, 4);
+}
+
+TEST_F(AppCliErrors, AnUnknownWireNamingExitsTwoNamingIt) {
+  for (const auto& a : apps()) {
+    if (!built_.count(a.app) || !a.has_domain) continue;
+    expect_exit_2_naming(a, {"--wire", "ros3"}, "wire", {"--wire", "ros3"});
+  }
 }
 
 TEST_F(AppCliErrors, HelpAndVersionStillExitZero) {

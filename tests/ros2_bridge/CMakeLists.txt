@@ -21,19 +21,20 @@ add_custom_command(
   DEPENDS ${GUST_ROS2_MSG_FILES} ${CMAKE_SOURCE_DIR}/scripts/gen-ros2-msgs
   COMMENT "gen-ros2-msgs: ros2/gust_msgs/msg as ROS 2 puts it on the wire"
   VERBATIM)
-set(wire_sources ${GUST_ROS2_WIRE_DIR}/gust_msgs_wire.cxx ${GUST_ROS2_WIRE_DIR}/gust_msgs_wirePubSubTypes.cxx)
-add_custom_command(
-  OUTPUT ${wire_sources}
-  COMMAND ${FASTDDSGEN} -cs -replace -d ${GUST_ROS2_WIRE_DIR} ${GUST_ROS2_WIRE_IDL}
-  DEPENDS ${GUST_ROS2_WIRE_IDL}
-  WORKING_DIRECTORY ${GUST_ROS2_WIRE_DIR}
-  COMMENT "fastddsgen: the gust_msgs wire types"
-  VERBATIM)
-add_library(gust_ros2_wire_types ${wire_sources})
-target_include_directories(gust_ros2_wire_types SYSTEM PUBLIC ${GUST_ROS2_WIRE_DIR})
-target_link_libraries(gust_ros2_wire_types PUBLIC fastcdr fastrtps)
+gust_fastddsgen_library(gust_ros2_wire_types ${GUST_ROS2_WIRE_IDL} ${GUST_ROS2_WIRE_DIR})
 
 add_executable(gust_ros2_msgs_tests gust_msgs_layout_test.cpp)
 target_link_libraries(gust_ros2_msgs_tests PRIVATE gust_msgs gust_ros2_wire_types fastrtps GTest::gtest_main
   gust_warnings)
 gtest_discover_tests(gust_ros2_msgs_tests)
+
+# The bridge's algorithms, then its component on a LockstepBus.
+add_executable(gust_ros2_bridge_lib_tests ros2_bridge_lib_test.cpp)
+target_link_libraries(gust_ros2_bridge_lib_tests PRIVATE gust_ros2_bridge_lib GTest::gtest_main gust_warnings)
+target_compile_definitions(gust_ros2_bridge_lib_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(gust_ros2_bridge_lib_tests)
+
+add_executable(gust_ros2_bridge_component_tests ros2_bridge_component_test.cpp)
+target_link_libraries(gust_ros2_bridge_component_tests PRIVATE gust_ros2_bridge_component GTest::gtest_main
+  gust_warnings)
+gtest_discover_tests(gust_ros2_bridge_component_tests)
