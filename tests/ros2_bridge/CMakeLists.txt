@@ -38,3 +38,23 @@ add_executable(gust_ros2_bridge_component_tests ros2_bridge_component_test.cpp)
 target_link_libraries(gust_ros2_bridge_component_tests PRIVATE gust_ros2_bridge_component GTest::gtest_main
   gust_warnings)
 gtest_discover_tests(gust_ros2_bridge_component_tests)
+
+# The Cyclone DDS peer: a second vendor, types from Cyclone's idlc on the same IDL.
+find_package(CycloneDDS CONFIG QUIET)
+if(NOT CycloneDDS_FOUND)
+  message(FATAL_ERROR "tests/ros2_bridge needs Cyclone DDS for its second-vendor peer (Debian cyclonedds-dev and "
+                      "cyclonedds-tools): run scripts/setup")
+endif()
+enable_language(C)
+idlc_generate(TARGET gust_cyclone_types FILES ${GUST_ROS2_IDL} ${GUST_ROS2_WIRE_IDL} NO_TYPE_INFO)
+add_executable(gust_test_cyclone_peer cyclone_peer.c)
+target_link_libraries(gust_test_cyclone_peer PRIVATE gust_cyclone_types CycloneDDS::ddsc)
+target_compile_options(gust_test_cyclone_peer PRIVATE -Wall -Wextra $<$<BOOL:${GUST_WERROR}>:-Werror>)
+
+add_executable(gust_cyclone_peer_tests cyclone_peer_test.cpp)
+target_link_libraries(gust_cyclone_peer_tests PRIVATE gust_ros2_bridge_component gust_dds GTest::gtest_main
+  gust_warnings)
+target_compile_definitions(gust_cyclone_peer_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  GUST_CYCLONE_PEER="$<TARGET_FILE:gust_test_cyclone_peer>" GUST_ROS2_BRIDGE="$<TARGET_FILE:gust_ros2_bridge>")
+add_dependencies(gust_cyclone_peer_tests gust_test_cyclone_peer gust_ros2_bridge)
+gtest_discover_tests(gust_cyclone_peer_tests PROPERTIES TIMEOUT 90)
