@@ -85,11 +85,12 @@ T read_value(const uint8_t* p, bool swap) {
 DecodedCloud decode_xyz(const XyzLayout& l, std::span<const uint8_t> data, const Eigen::Matrix3f& rotation) {
   DecodedCloud out;
   const bool swap = l.big_endian != (std::endian::native == std::endian::big);
-  out.xyz.reserve(size_t{3} * l.width * l.height);
+  out.xyz.resize(size_t{3} * l.width * l.height);
+  size_t kept = 0;
   for (uint32_t row = 0; row < l.height; ++row) {
     for (uint32_t col = 0; col < l.width; ++col) {
       const uint64_t start = uint64_t{row} * l.row_step + uint64_t{col} * l.point_step;
-      if (start + l.point_step > data.size()) return out;  // xyz_layout excludes it; never read past
+      if (start + l.point_step > data.size()) break;  // xyz_layout excludes it; never read past
       const uint8_t* point = data.data() + start;
       Eigen::Vector3d p;
       for (int axis = 0; axis < 3; ++axis)
@@ -99,10 +100,11 @@ DecodedCloud decode_xyz(const XyzLayout& l, std::span<const uint8_t> data, const
         ++out.invalid;
         continue;
       }
-      const Eigen::Vector3f q = rotation * p.cast<float>();
-      out.xyz.insert(out.xyz.end(), {q.x(), q.y(), q.z()});
+      Eigen::Map<Eigen::Vector3f>(out.xyz.data() + 3 * kept) = rotation * p.cast<float>();
+      ++kept;
     }
   }
+  out.xyz.resize(3 * kept);
   return out;
 }
 
