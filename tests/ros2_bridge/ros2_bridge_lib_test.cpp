@@ -106,13 +106,17 @@ TEST(PointCloud2, Float64AndOrganisedRowsWithPaddingDecode) {
 
 TEST(PointCloud2, InvalidPointsAreSkippedAndCounted) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  const Cloud c = realsense_cloud({{nan, nan, nan}, {0, 0, 0}, {1, 0, 0}, {0, std::numeric_limits<float>::infinity(), 1}});
-  const auto layout = xyz_layout(c.spec, nullptr);
-  ASSERT_TRUE(layout);
-  const DecodedCloud d = decode_xyz(*layout, c.data, Eigen::Matrix3f::Identity());
-  EXPECT_EQ(d.invalid, 3u);
-  ASSERT_EQ(d.xyz.size(), 3u);
-  EXPECT_EQ(d.xyz[0], 1.0f);
+  // Both decoders: the native float32 one and the general one (big endian here).
+  for (const bool big : {false, true}) {
+    const Cloud c = realsense_cloud(
+        {{nan, nan, nan}, {0, 0, 0}, {1, 0, 0}, {0, std::numeric_limits<float>::infinity(), 1}, {2e6f, 0, 1}}, big);
+    const auto layout = xyz_layout(c.spec, nullptr);
+    ASSERT_TRUE(layout);
+    const DecodedCloud d = decode_xyz(*layout, c.data, Eigen::Matrix3f::Identity());
+    EXPECT_EQ(d.invalid, 4u) << big;
+    ASSERT_EQ(d.xyz.size(), 3u) << big;
+    EXPECT_EQ(d.xyz[0], 1.0f) << big;
+  }
 }
 
 TEST(PointCloud2, WrongLayoutsAreRefusedNamingTheProblem) {
