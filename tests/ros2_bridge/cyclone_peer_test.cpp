@@ -27,8 +27,10 @@ constexpr TimeNs kPathStamp = 1'766'050'001'000'000'007;
 
 // The numbers in "<key>=(a b c ...)" of the peer's line that starts with `line`.
 std::vector<double> numbers(const std::string& out, const std::string& line, const std::string& key) {
-  const size_t l = out.find(line + " ");
+  // The line that starts with it (the peer prints "path" and "gust_path" lines in either order).
+  size_t l = out.rfind(line + " ", 0) == 0 ? 0 : out.find("\n" + line + " ");
   if (l == std::string::npos) return {};
+  if (l > 0) ++l;
   const size_t k = out.find(" " + key + "=(", l);
   if (k == std::string::npos || k > out.find('\n', l)) return {};
   std::istringstream in(out.substr(k + key.size() + 3, out.find(')', k) - k - key.size() - 3));
