@@ -74,7 +74,7 @@ if(GUST_WITH_DDS)
 endif()
 
 # Each component folder holds its algorithm library and its thin component class.
-set(GUST_ALL_COMPONENTS core msgs sim mapping force_estimator frontend corridor nmpc record closed_loop launch viz)
+set(GUST_ALL_COMPONENTS core msgs sim mapping force_estimator frontend corridor nmpc record closed_loop launch viz px4)
 set(GUST_COMPONENTS ${GUST_ALL_COMPONENTS} CACHE STRING
   "Component folders to build (all by default; a subset speeds up work on one part)")
 foreach(c IN LISTS GUST_COMPONENTS)

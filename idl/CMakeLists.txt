@@ -1,6 +1,6 @@
 # DDS types: C++ generated from the IDL at build time with fastddsgen. The generated
 # code is a library of its own, compiled without the project's warning flags.
-set(GUST_IDL_FILES common sensors estimation map planning control sim)
+set(GUST_IDL_FILES common sensors estimation map planning control sim flight_controller px4)
 set(GUST_IDL_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${GUST_IDL_OUT})  # fastddsgen fails if -d does not exist
 

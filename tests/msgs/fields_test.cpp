@@ -7,24 +7,17 @@
 #include "commonTypeObject.h"
 #include "controlTypeObject.h"
 #include "estimationTypeObject.h"
+#include "flight_controllerTypeObject.h"
 #include "mapTypeObject.h"
 #include "planningTypeObject.h"
 #include "sensorsTypeObject.h"
 #include "simTypeObject.h"
+#include "../common/idl_fields.hpp"
 
 namespace gust::msgs {
 namespace {
 
-template <class T>
-void expect_fields_match(const eprosima::fastrtps::types::TypeObject* obj) {
-  ASSERT_NE(obj, nullptr);
-  std::vector<std::string> idl;
-  for (const auto& m : obj->complete().struct_type().member_seq()) idl.push_back(m.detail().name());
-  std::vector<std::string> ours;
-  T sample;
-  for_each_field(sample, [&](const char* n, auto&&) { ours.emplace_back(n); });
-  EXPECT_EQ(idl, ours) << Reflect<T>::name;
-}
+using gust::testing::expect_fields_match;
 
 TEST(Messages, FieldListsMatchTheIdl) {
   using namespace gust::msg;

@@ -140,7 +140,7 @@ TEST(Messages, CatalogCoversEveryTopicOfTheArchitecture) {
   const std::vector<std::string> topics{"imu", "rotor_speeds", "pose_measurement", "depth_points", "odometry",
                                         "external_force", "occupancy_map", "goal", "reference_path", "corridor",
                                         "trajectory_setpoint", "nmpc_prediction", "nmpc_status", "planner_status",
-                                        "ground_truth", "sim_events"};
+                                        "ground_truth", "sim_events", "offboard_status"};
   ASSERT_EQ(topic_catalog().size(), topics.size());
   for (const auto& t : topics) {
     const TopicInfo* info = find_topic(t);

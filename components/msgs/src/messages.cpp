@@ -3,45 +3,16 @@
 #include "commonPubSubTypes.h"
 #include "controlPubSubTypes.h"
 #include "estimationPubSubTypes.h"
-#include "gust/msgs/cdr_walk.hpp"
-#include "gust/msgs/yaml.hpp"
+#include "flight_controllerPubSubTypes.h"
 #include "mapPubSubTypes.h"
 #include "planningPubSubTypes.h"
 #include "sensorsPubSubTypes.h"
 #include "simPubSubTypes.h"
+#include "type_support.hpp"
 
 namespace gust {
 
 namespace {
-
-// fastddsgen's type support with the bounds check of cdr_walk.hpp before fastcdr decodes:
-// every reader (DdsBus subscribers, decode_problem for bags and tools) refuses a sample
-// whose sequences claim more elements than its bytes hold, without building them.
-template <class T, class PubSub>
-class CheckedPubSubType final : public PubSub {
- public:
-  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
-    if (!msgs::cdr_layout_problem<T>({payload->data, payload->length}).empty()) return false;
-    return PubSub::deserialize(payload, data);
-  }
-};
-
-template <class T, class PubSub>
-MessageType make_type(QosClass qos, Ownership ownership, TimeNs ownership_deadline) {
-  static const PubSub probe;  // the DDS type name exactly as fastddsgen spells it
-  return MessageType{
-      probe.getName(),
-      qos,
-      ownership,
-      ownership_deadline,
-      []() -> void* { return new T(); },
-      [](void* p) { delete static_cast<T*>(p); },
-      [](const void* from, void* to) { *static_cast<T*>(to) = *static_cast<const T*>(from); },
-      []() -> eprosima::fastdds::dds::TopicDataType* { return new CheckedPubSubType<T, PubSub>(); },
-      [](const void* m, int max_items) { return msgs::to_yaml(*static_cast<const T*>(m), max_items); },
-      [](const std::string& y, void* m, std::string* e) { return msgs::from_yaml(y, static_cast<T*>(m), e); },
-  };
-}
 
 // Default delivery class per type (ARCHITECTURE.md): sensor streams best effort;
 // goals, paths, corridors, maps and status latched; setpoints and reports reliable.
@@ -49,7 +20,8 @@ template <class T>
 constexpr QosClass default_qos() {
   if constexpr (std::is_same_v<T, msg::Goal> || std::is_same_v<T, msg::ReferencePath> ||
                 std::is_same_v<T, msg::Corridor> || std::is_same_v<T, msg::OccupancyMap> ||
-                std::is_same_v<T, msg::PlannerStatus> || std::is_same_v<T, msg::SimEvent>) {
+                std::is_same_v<T, msg::PlannerStatus> || std::is_same_v<T, msg::SimEvent> ||
+                std::is_same_v<T, msg::OffboardStatus>) {
     return QosClass::kLatched;
   } else if constexpr (std::is_same_v<T, msg::TrajectorySetpoint> || std::is_same_v<T, msg::NmpcStatus> ||
                        std::is_same_v<T, msg::ExternalForce>) {
@@ -75,7 +47,7 @@ constexpr TimeNs default_ownership_deadline() {
 #define GUST_DEFINE_MESSAGE_TYPE(T)                                                                   \
   template <>                                                                                         \
   const MessageType& message_type<msg::T>() {                                                         \
-    static const MessageType type = make_type<msg::T, msg::T##PubSubType>(                            \
+    static const MessageType type = msgs::detail::make_type<msg::T, msg::T##PubSubType>(                            \
         default_qos<msg::T>(), default_ownership<msg::T>(), default_ownership_deadline<msg::T>()); \
     return type;                                                                                      \
   }
@@ -102,6 +74,7 @@ const std::vector<TopicInfo>& topic_catalog() {
       {"planner_status", &message_type<msg::PlannerStatus>(), "planner FSM state, on change (frontend)"},
       {"ground_truth", &message_type<msg::GroundTruth>(), "truth for evaluation only, 100 Hz (sim)"},
       {"sim_events", &message_type<msg::SimEvent>(), "collision / goal / timeout events (sim)"},
+      {"offboard_status", &message_type<msg::OffboardStatus>(), "PX4 offboard handshake state, on change + 2 Hz (px4)"},
   };
   return catalog;
 }

@@ -5,6 +5,7 @@
 #include "common.h"
 #include "control.h"
 #include "estimation.h"
+#include "flight_controller.h"
 #include "gust/msgs/reflect.hpp"
 #include "map.h"
 #include "planning.h"
@@ -17,7 +18,7 @@
   X(PointCloud) X(Odometry) X(ExternalForce) X(OccupancyMap) X(Goal) X(PathSample)      \
   X(ReferencePath) X(Halfspace) X(Polytope) X(Corridor) X(PlannerStatus)                \
   X(TrajectorySetpoint) X(NmpcStage) X(NmpcPrediction) X(NmpcStatus) X(GroundTruth)     \
-  X(SimEvent)
+  X(SimEvent) X(OffboardStatus)
 
 namespace gust::msgs {
 
@@ -74,6 +75,12 @@ GUST_REFLECT(msg::GroundTruth, GUST_FIELD(header), GUST_FIELD(position), GUST_FI
 GUST_REFLECT(msg::SimEvent, GUST_FIELD(header), GUST_FIELD(kind), GUST_FIELD(description),
              GUST_FIELD(position), GUST_FIELD(goal_index), GUST_FIELD(summary_json));
 
+GUST_REFLECT(msg::OffboardStatus, GUST_FIELD(header), GUST_FIELD(state), GUST_FIELD(previous), GUST_FIELD(reason),
+             GUST_FIELD(px4_nav_state), GUST_FIELD(px4_armed), GUST_FIELD(heartbeat), GUST_FIELD(px4_clock_offset_ns),
+             GUST_FIELD(odometry_in), GUST_FIELD(odometry_rejected), GUST_FIELD(imu_in), GUST_FIELD(imu_rejected),
+             GUST_FIELD(esc_in), GUST_FIELD(esc_rejected), GUST_FIELD(setpoints_out), GUST_FIELD(setpoints_rejected),
+             GUST_FIELD(commands_sent), GUST_FIELD(commands_rejected_by_px4));
+
 template <>
 struct EnumNames<msg::EstimateStatus> {
   static constexpr std::array<const char*, 4> names{"ESTIMATE_INITIALIZING", "ESTIMATE_OK",
@@ -98,6 +105,13 @@ struct EnumNames<msg::SimEventKind> {
   static constexpr std::array<const char*, 9> names{"SIM_STARTED",      "SIM_COLLISION",     "SIM_GOAL_REACHED",
                                                     "SIM_TIMEOUT",      "SIM_FINISHED",      "SIM_INFO",
                                                     "SIM_TRACKING",     "SIM_FAILSAFE_HOLD", "SIM_FAILSAFE_LAND"};
+};
+template <>
+struct EnumNames<msg::OffboardState> {
+  static constexpr std::array<const char*, 8> names{
+      "OFFBOARD_WAITING_FOR_PX4",     "OFFBOARD_WAITING_FOR_SETPOINTS", "OFFBOARD_STREAMING_HEARTBEAT",
+      "OFFBOARD_REQUESTING_OFFBOARD", "OFFBOARD_ARMING",                "OFFBOARD_ACTIVE",
+      "OFFBOARD_PX4_HOLD",            "OFFBOARD_GUST_FAILED"};
 };
 
 }  // namespace gust::msgs
