@@ -75,3 +75,8 @@ if(TARGET gust_viz_component AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gust_viz.cpp
   gust_app(gust_viz gust_viz.cpp)
   target_link_libraries(gust_viz PRIVATE gust_viz_component)
 endif()
+# The PX4 flight-controller interface (uXRCE-DDS).
+if(TARGET gust_px4_component)
+  gust_app(gust_px4 gust_px4.cpp)
+  target_link_libraries(gust_px4 PRIVATE gust_px4_component)
+endif()

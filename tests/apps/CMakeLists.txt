@@ -1,6 +1,6 @@
 # Apps: every gust_* answers --help and --version; gust_topic across processes
 # (domain ids 20-29).
-set(GUST_APPS gust_topic gust_sim gust_mapping gust_record gust_replay gust_bag gust_bench gust_force_estimator gust_frontend gust_corridor gust_nmpc gust_launch gust_viz)
+set(GUST_APPS gust_topic gust_sim gust_mapping gust_record gust_replay gust_bag gust_bench gust_force_estimator gust_frontend gust_corridor gust_nmpc gust_launch gust_viz gust_px4)
 foreach(app IN LISTS GUST_APPS)
   if(TARGET ${app})
     add_test(NAME ${app}.help COMMAND ${app} --help)

@@ -51,6 +51,7 @@ std::vector<AppCli> apps() {
       {"gust_nmpc", {}, {}},
       {"gust_record", {"-o", out}, {}},
       {"gust_viz", {}, {}},
+      {"gust_px4", {}, {}},
       {"gust_replay", {kScenario, "--lockstep"}, {}, false},
       {"gust_topic", {}, {"list"}, false},
       {"gust_launch", {kLaunch, "--dry-run"}, {}, false},

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "gust/sim/sim_messages.hpp"
+
 namespace gust::sim {
 
 namespace {
@@ -151,46 +153,54 @@ void SimComponent::publish(const SimOutputs& out) {
     m.attitude_sigma(s.attitude_sigma);
     pose_pub_.publish(m);
   }
-  for (const auto& c : out.depth) {
-    msg::PointCloud m;
-    m.header(msgs::make_header(epoch_ + c.stamp, seq_depth_++, "sensor"));
-    m.sensor_position(msgs::to_msg(c.sensor_position));
-    m.sensor_orientation(msgs::to_msg(c.sensor_orientation));
-    m.width(0);  // returns only: unorganised
-    m.height(0);
-    auto& pts = m.points();
-    pts.resize(3 * c.points.size());
-    for (size_t i = 0; i < c.points.size(); ++i) {
-      pts[3 * i] = c.points[i].x();
-      pts[3 * i + 1] = c.points[i].y();
-      pts[3 * i + 2] = c.points[i].z();
-    }
-    depth_pub_.publish(m);
-  }
-  for (const auto& s : out.ground_truth) {
-    msg::GroundTruth m;
-    m.header(msgs::make_header(epoch_ + s.stamp, seq_truth_++, "world"));
-    m.position(msgs::to_msg(s.position));
-    m.velocity(msgs::to_msg(s.velocity));
-    m.orientation(msgs::to_msg(s.orientation));
-    m.angular_velocity(msgs::to_msg(s.angular_velocity));
-    m.acceleration(msgs::to_msg(s.acceleration));
-    m.external_force(msgs::to_msg(s.external_force));
-    m.commanded_acceleration(msgs::to_msg(s.commanded_acceleration));
-    m.clearance(s.clearance);
-    truth_pub_.publish(m);
-  }
+  for (const auto& c : out.depth) depth_pub_.publish(to_point_cloud_msg(c, epoch_, seq_depth_++));
+  for (const auto& s : out.ground_truth) truth_pub_.publish(to_ground_truth_msg(s, epoch_, seq_truth_++));
   for (const auto& e : out.events) {
-    msg::SimEvent m;
-    m.header(msgs::make_header(epoch_ + e.stamp, seq_event_++, "world"));
-    m.kind(to_msg_kind(e.kind));
-    m.description(e.description);
-    m.position(msgs::to_msg(e.position));
-    m.goal_index(e.goal_index < 0 ? 0u : static_cast<uint32_t>(e.goal_index));
-    m.summary_json(e.summary_json);
-    event_pub_.publish(m);
+    event_pub_.publish(to_sim_event_msg(e, epoch_, seq_event_++));
     spdlog::info("sim event {}: {}", to_string(e.kind), e.description);
   }
+}
+
+msg::PointCloud to_point_cloud_msg(const DepthCloud& c, TimeNs epoch, uint32_t seq) {
+  msg::PointCloud m;
+  m.header(msgs::make_header(epoch + c.stamp, seq, "sensor"));
+  m.sensor_position(msgs::to_msg(c.sensor_position));
+  m.sensor_orientation(msgs::to_msg(c.sensor_orientation));
+  m.width(0);  // returns only: unorganised
+  m.height(0);
+  auto& pts = m.points();
+  pts.resize(3 * c.points.size());
+  for (size_t i = 0; i < c.points.size(); ++i) {
+    pts[3 * i] = c.points[i].x();
+    pts[3 * i + 1] = c.points[i].y();
+    pts[3 * i + 2] = c.points[i].z();
+  }
+  return m;
+}
+
+msg::GroundTruth to_ground_truth_msg(const GroundTruthSample& s, TimeNs epoch, uint32_t seq) {
+  msg::GroundTruth m;
+  m.header(msgs::make_header(epoch + s.stamp, seq, "world"));
+  m.position(msgs::to_msg(s.position));
+  m.velocity(msgs::to_msg(s.velocity));
+  m.orientation(msgs::to_msg(s.orientation));
+  m.angular_velocity(msgs::to_msg(s.angular_velocity));
+  m.acceleration(msgs::to_msg(s.acceleration));
+  m.external_force(msgs::to_msg(s.external_force));
+  m.commanded_acceleration(msgs::to_msg(s.commanded_acceleration));
+  m.clearance(s.clearance);
+  return m;
+}
+
+msg::SimEvent to_sim_event_msg(const SimEvent& e, TimeNs epoch, uint32_t seq) {
+  msg::SimEvent m;
+  m.header(msgs::make_header(epoch + e.stamp, seq, "world"));
+  m.kind(to_msg_kind(e.kind));
+  m.description(e.description);
+  m.position(msgs::to_msg(e.position));
+  m.goal_index(e.goal_index < 0 ? 0u : static_cast<uint32_t>(e.goal_index));
+  m.summary_json(e.summary_json);
+  return m;
 }
 
 }  // namespace gust::sim
