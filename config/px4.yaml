@@ -8,7 +8,7 @@ status_rate_hz: 2            # offboard_status besides every transition, in [0.1
 # The offboard handshake (gust/px4/offboard_state_machine.hpp).
 offboard:
   engage: auto               # auto: ask PX4 for offboard, then arm | manual: a pilot switches, Gust only streams
-  px4_timeout_s: 1.0         # s without vehicle_status: PX4 link lost, in [0.05, 60]
+  px4_timeout_s: 3.0         # s without vehicle_status: PX4 link lost (heartbeat stops), in [0.05, 60]
   setpoint_timeout_s: 0.3    # s without an NMPC setpoint: the heartbeat STOPS (PX4's failsafe takes over), in [0.02, 10]
   stream_before_switch_s: 1.0  # s of heartbeat before asking for offboard, in [0, 60]
   command_retry_s: 0.5       # s between repeated vehicle_command samples, in [0.05, 60]

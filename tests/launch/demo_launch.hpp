@@ -9,12 +9,13 @@
 
 namespace gust::testing {
 
-// gust_launch on the demo launch file on DDS domain `domain`, without the recorder, logs
-// and the mapping state file into `log_dir`; `overrides` are further --set overrides
-// ("nmpc.max_restarts=20").
-inline std::vector<std::string> demo_launch_args(const std::string& domain, const std::string& log_dir,
+// gust_launch on `launch_file` (one with demo.yaml's processes) on DDS domain `domain`,
+// without the recorder, logs and the mapping state file into `log_dir`; `overrides` are
+// further --set overrides ("nmpc.max_restarts=20"). demo_launch_args: on demo.yaml.
+inline std::vector<std::string> launch_file_args(const std::string& launch_file, const std::string& domain,
+                                                 const std::string& log_dir,
                                                  const std::vector<std::string>& overrides = {}) {
-  std::vector<std::string> args = {GUST_LAUNCH, GUST_SOURCE_DIR "/config/launch/demo.yaml",
+  std::vector<std::string> args = {GUST_LAUNCH, launch_file,
                                    "--root",    GUST_SOURCE_DIR,
                                    "--domain",  domain,
                                    "--set",     "record.enabled=false",
@@ -26,6 +27,10 @@ inline std::vector<std::string> demo_launch_args(const std::string& domain, cons
     args.push_back(o);
   }
   return args;
+}
+inline std::vector<std::string> demo_launch_args(const std::string& domain, const std::string& log_dir,
+                                                 const std::vector<std::string>& overrides = {}) {
+  return launch_file_args(GUST_SOURCE_DIR "/config/launch/demo.yaml", domain, log_dir, overrides);
 }
 
 // The sim's JSON summary: its stdout line "[sim] {...}" ("" before the run ended).

@@ -24,3 +24,17 @@ if(TARGET gust_px4_component AND TARGET gust_sim_component)
   add_executable(gust_px4_peer gust_px4_peer.cpp)
   target_link_libraries(gust_px4_peer PRIVATE gust_px4_peer_lib gust_dds gust_warnings)
 endif()
+
+# The stack over DDS in real time through gust_px4 and the peer (domains 110-111), under
+# the real-time flights' resource lock (tests/launch).
+set(GUST_PX4_FLIGHT_APPS gust_launch gust_px4 gust_mapping gust_force_estimator gust_frontend gust_corridor gust_nmpc
+  gust_topic)
+gust_have_targets(GUST_HAVE_PX4_FLIGHT ${GUST_PX4_FLIGHT_APPS} gust_px4_peer)
+if(GUST_HAVE_PX4_FLIGHT)
+  add_executable(gust_px4_flight_tests px4_flight_test.cpp)
+  target_link_libraries(gust_px4_flight_tests PRIVATE GTest::gtest_main gust_warnings)
+  target_compile_definitions(gust_px4_flight_tests PRIVATE GUST_LAUNCH="$<TARGET_FILE:gust_launch>"
+    GUST_PX4_PEER="$<TARGET_FILE:gust_px4_peer>" GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(gust_px4_flight_tests ${GUST_PX4_FLIGHT_APPS} gust_px4_peer)
+  gtest_discover_tests(gust_px4_flight_tests PROPERTIES TIMEOUT 240 RESOURCE_LOCK gust_realtime_flight)
+endif()

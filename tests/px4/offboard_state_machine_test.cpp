@@ -131,12 +131,41 @@ TEST(OffboardStateMachine, ManualEngageOnlyStreamsAndALostPx4IsReported) {
   h.armed = true;
   h.run_for(300 * kMs);
   EXPECT_EQ(h.machine.state(), OffboardState::kOffboard);
-  // vehicle_status stops: after px4_timeout_s (1 s) PX4 is gone.
+  // vehicle_status stops: after px4_timeout_s (3 s) PX4 is gone.
   OffboardStateMachine& m = h.machine;
-  m.on_setpoint(h.t + 1100 * kMs);
-  m.update(h.t + 1100 * kMs);
+  m.on_setpoint(h.t + 3100 * kMs);
+  m.update(h.t + 3100 * kMs);
   EXPECT_EQ(m.state(), OffboardState::kWaitingForPx4);
   EXPECT_FALSE(m.heartbeat());
+}
+
+TEST(OffboardStateMachine, AfterALinkLossGustNeverReEngagesByItself) {
+  Harness h;
+  h.run_for(2500 * kMs);
+  ASSERT_EQ(h.machine.state(), OffboardState::kOffboard);
+  // No vehicle_status for 4 s (the link), meanwhile PX4 left offboard.
+  OffboardStateMachine& m = h.machine;
+  for (TimeNs t = h.t; t < h.t + 4000 * kMs; t += 10 * kMs) {
+    m.on_setpoint(t);
+    EXPECT_FALSE(m.update(t));
+  }
+  EXPECT_EQ(m.state(), OffboardState::kWaitingForPx4);
+  h.t += 4000 * kMs;
+  h.nav_state = kNavStateAutoLoiter;
+  const size_t sent = h.commands.size();
+  h.run_for(3000 * kMs);
+  EXPECT_EQ(m.state(), OffboardState::kPx4Hold) << m.reason();
+  EXPECT_EQ(h.commands.size(), sent);
+  // Back with PX4 still in offboard instead, it simply goes on.
+  Harness g;
+  g.run_for(2500 * kMs);
+  for (TimeNs t = g.t; t < g.t + 4000 * kMs; t += 10 * kMs) {
+    g.machine.on_setpoint(t);
+    g.machine.update(t);
+  }
+  g.t += 4000 * kMs;
+  g.run_for(500 * kMs);
+  EXPECT_EQ(g.machine.state(), OffboardState::kOffboard);
 }
 
 TEST(OffboardStateMachine, OptionsAreValidated) {

@@ -114,6 +114,7 @@ void OffboardStateMachine::go(OffboardState to, TimeNs at, std::string reason) {
   reason_ = std::move(reason);
   last_command_.reset();  // a state that commands sends at once
   if (to == OffboardState::kStreamingHeartbeat) streaming_since_ = at;
+  if (to == OffboardState::kOffboard) engaged_once_ = true;
 }
 
 void OffboardStateMachine::follow_px4(TimeNs now) {
@@ -123,6 +124,10 @@ void OffboardStateMachine::follow_px4(TimeNs now) {
     case OffboardState::kStreamingHeartbeat:
       if (offboard && armed_) {
         go(OffboardState::kOffboard, now, "PX4 is in offboard and armed");
+      } else if (engaged_once_) {
+        // PX4 was in offboard with Gust before (then the link dropped, or it left): whoever
+        // took it out decides; Gust does not ask again by itself.
+        go(OffboardState::kPx4Hold, now, "PX4 is not in offboard (" + nav + ") after Gust flew it: no re-engage");
       } else if (options_.engage == Engage::kAuto) {
         if (offboard)
           go(OffboardState::kArming, now, "PX4 is in offboard, disarmed");

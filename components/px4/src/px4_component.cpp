@@ -124,9 +124,10 @@ void Px4Component::on_odometry(const px4m::VehicleOdometry_& m) {
                   t ? "timestamp_sample " + std::to_string(m.timestamp_sample()) + " us is off PX4's clock"
                     : "timestamp: " + why,
                   &counters_.odometry_rejected, now);
-  if (pose_out_once_ && now - last_pose_out_ < from_hz(config_.pose_rate_hz) * 9 / 10) return;
+  // Decimated on the sample stamps (a burst of late deliveries is not thinned by arrival).
+  if (pose_out_once_ && *ts - last_pose_out_ < from_hz(config_.pose_rate_hz) * 9 / 10) return;
   pose_out_once_ = true;
-  last_pose_out_ = now;
+  last_pose_out_ = *ts;
   pose_pub_.publish(to_pose_measurement(m, *ts, seq_pose_++, config_.convert));
   ++counters_.poses_out;
 }

@@ -8,7 +8,9 @@
 // (COM_OBL_RC_ACT: position hold, land, RTL ...).
 //
 // States (msg::OffboardState, published on `offboard_status`):
-//   kWaitingForPx4        no vehicle_status within px4_timeout_s (yet, or lost). Nothing sent.
+//   kWaitingForPx4        no vehicle_status within px4_timeout_s (yet, or lost). Nothing sent:
+//                         a lost link also stops the heartbeat, and PX4, which no longer
+//                         hears Gust either, takes its offboard-loss failsafe.
 //   kWaitingForSetpoints  PX4 is there, no live NMPC setpoint stream: no heartbeat (PX4
 //                         would fly stale setpoints).
 //   kStreamingHeartbeat   setpoints live: heartbeat + setpoints flow; after
@@ -21,8 +23,10 @@
 //                         until vehicle_status shows armed (engage = auto only).
 //   kOffboard             PX4 in offboard and armed: it flies Gust's setpoints.
 //   kPx4Hold              PX4 left offboard by itself (pilot, PX4 failsafe, disarm): Gust
-//                         never asks for offboard again on its own; it keeps streaming so
-//                         a pilot can switch back (-> kOffboard), and reports the hold.
+//                         never asks for offboard again on its own, also not after a link
+//                         loss (once it has flown the vehicle, engage = auto is spent); it
+//                         keeps streaming so a pilot can switch back (-> kOffboard), and
+//                         reports the hold.
 //   kGustFailed           no NMPC setpoint for setpoint_timeout_s while streaming: the
 //                         heartbeat STOPS, so PX4's offboard-loss failsafe takes over
 //                         after COM_OF_LOSS_T. Latched: a restarted NMPC does not put the
@@ -57,7 +61,7 @@ enum class Engage { kAuto, kManual };
 
 struct OffboardOptions {
   Engage engage = Engage::kAuto;
-  double px4_timeout_s = 1.0;           // s without vehicle_status: PX4 is gone
+  double px4_timeout_s = 3.0;           // s without vehicle_status: PX4 is gone (PX4 sends >= 1 Hz)
   double setpoint_timeout_s = 0.3;      // s without an NMPC setpoint: Gust failed
   double stream_before_switch_s = 1.0;  // s of heartbeat before asking for offboard
   double command_retry_s = 0.5;         // s between repeated commands
@@ -122,6 +126,7 @@ class OffboardStateMachine {
   bool have_setpoint_ = false;
   TimeNs last_setpoint_ = 0;
   TimeNs streaming_since_ = 0;
+  bool engaged_once_ = false;  // has been in kOffboard: never requests offboard again
   std::optional<TimeNs> last_command_;
   std::optional<TimeNs> next_heartbeat_;
   uint64_t commands_sent_ = 0;

@@ -99,7 +99,7 @@ class Px4Component {
   Px4Clock clock_;
   Px4Counters counters_;
   RateLimiter warn_limiter_{kNsPerSec};
-  TimeNs last_pose_out_ = 0;
+  TimeNs last_pose_out_ = 0;  // stamp of the last pose out
   bool pose_out_once_ = false;
   TimeNs last_status_out_ = 0;
   uint32_t seq_pose_ = 0, seq_imu_ = 0, seq_rotor_ = 0, seq_status_ = 0;

@@ -1,0 +1,106 @@
+// The whole stack over DDS in real time with gust_px4 and the PX4-like peer in gust_sim's
+// place (config/launch/px4_peer.yaml): every sensor reaches Gust and every setpoint
+// reaches the vehicle through PX4's uXRCE-DDS topics and types. Domains 110-111.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <filesystem>
+#include <regex>
+#include <thread>
+
+#include "../common/child_process.hpp"
+#include "../launch/demo_launch.hpp"
+
+namespace {
+
+using gust::testing::ChildProcess;
+using gust::testing::json_field;
+using gust::testing::launch_file_args;
+using gust::testing::sim_summary;
+using gust::testing::started_pids;
+using gust::testing::tail;
+
+constexpr double kWallLimitS = 100.0;
+const std::string kLaunchFile = GUST_SOURCE_DIR "/config/launch/px4_peer.yaml";
+
+std::vector<std::string> args(const std::string& domain, const std::string& logs,
+                              std::vector<std::string> overrides = {}) {
+  overrides.insert(overrides.begin(), std::string("sim.command=") + GUST_PX4_PEER);
+  return launch_file_args(kLaunchFile, domain, logs, overrides);
+}
+
+// The number in gust_px4's stop line "... odometry N in (D dropped ..." for `what`.
+long stop_count(const std::string& out, const std::string& pattern) {
+  std::smatch m;
+  if (std::regex_search(out, m, std::regex(pattern))) return std::stol(m[1]);
+  return -1;
+}
+
+TEST(Px4Flight, TheStackFliesTheWindCorridorThroughGustPx4ToTheGoal) {
+  const std::string logs = std::filesystem::absolute("px4_flight_logs").string();
+  std::filesystem::remove_all(logs);
+  const auto t0 = std::chrono::steady_clock::now();
+  ChildProcess launch(args("110", logs), "px4_flight.log");
+  const int rc = launch.wait(kWallLimitS);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string out = launch.output();
+  ASSERT_EQ(rc, 0) << (rc < 0 ? "still flying after the wall limit\n" : "") << tail(out);
+  const std::string summary = sim_summary(out);
+  std::printf("wind_corridor through gust_px4 and the PX4-like peer: %.1f s wall, summary %s\n", wall,
+              summary.c_str());
+  ASSERT_FALSE(summary.empty()) << tail(out);
+  EXPECT_EQ(json_field(summary, "collision"), "false") << summary;
+  EXPECT_EQ(json_field(summary, "end_reason"), "\"goal_reached\"") << summary;
+  EXPECT_EQ(json_field(summary, "goals_reached"), "1") << summary;
+  EXPECT_GT(std::stod(json_field(summary, "min_clearance_m")), 0.0) << summary;
+  // The handshake went the PX4 way: heartbeat, offboard accepted once, armed, no loss.
+  EXPECT_NE(out.find("px4: ARMING -> OFFBOARD: PX4 armed in offboard"), std::string::npos) << tail(out);
+  EXPECT_NE(out.find("offboard 1 accepted / 0 refused, 0 offboard losses"), std::string::npos) << tail(out);
+  // Every stream arrived; samples a real-time stall made stale (a loaded machine) are
+  // dropped by gust_px4's clock check, a few at most, and no setpoint was refused.
+  const long odometry = stop_count(out, R"(odometry (\d+) in)");
+  const long imu = stop_count(out, R"(imu (\d+) \()");
+  EXPECT_GT(odometry, 200) << tail(out);
+  EXPECT_GT(imu, 4000) << tail(out);
+  EXPECT_GT(stop_count(out, R"(esc (\d+) \()"), 1000) << tail(out);
+  EXPECT_LE(stop_count(out, R"(odometry \d+ in \((\d+) dropped)"), odometry / 20) << tail(out);
+  EXPECT_LE(stop_count(out, R"(imu \d+ \((\d+) dropped)"), imu / 20) << tail(out);
+  EXPECT_EQ(stop_count(out, R"(setpoints \d+ in, \d+ out \((\d+) dropped)"), 0) << tail(out);
+  for (const char* name : {"mapping", "force_estimator", "frontend", "corridor", "nmpc", "px4", "sim", "goal"})
+    EXPECT_EQ(started_pids(out, name).size(), 1u) << name << "\n" << tail(out);
+}
+
+TEST(Px4Flight, KillingTheNmpcStopsTheHeartbeatAndPx4sFailsafeHolds) {
+  const std::string logs = std::filesystem::absolute("px4_nmpc_kill_logs").string();
+  std::filesystem::remove_all(logs);
+  ChildProcess launch(args("111", logs, {"nmpc.restart=never", "nmpc.required=false",
+                                         "sim.args=[--scenario, config/scenarios/wind_corridor.yaml, --json, "
+                                         "--duration, 25]"}),
+                      "px4_nmpc_kill.log");
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  std::string out;
+  while (elapsed() < kWallLimitS && (out = launch.output()).find("-> OFFBOARD: PX4 armed") == std::string::npos &&
+         out.find("[launch] ended") == std::string::npos)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_NE(out.find("-> OFFBOARD: PX4 armed"), std::string::npos) << tail(out);
+  std::this_thread::sleep_for(std::chrono::seconds(4));  // on its way
+  const std::vector<int> nmpc = started_pids(launch.output(), "nmpc");
+  ASSERT_EQ(nmpc.size(), 1u);
+  ASSERT_EQ(kill(nmpc[0], SIGKILL), 0);
+  const int rc = launch.wait(kWallLimitS);
+  out = launch.output();
+  ASSERT_EQ(rc, 0) << tail(out);
+  const std::string summary = sim_summary(out);
+  std::printf("nmpc killed: summary %s\n", summary.c_str());
+  // gust_px4 stopped the heartbeat, PX4 (the peer) took over after COM_OF_LOSS_T and held.
+  EXPECT_NE(out.find("-> GUST_FAILED: no NMPC setpoint for 0.30 s: heartbeat stopped"), std::string::npos)
+      << tail(out);
+  EXPECT_NE(out.find("offboard heartbeat lost for COM_OF_LOSS_T: failsafe hold"), std::string::npos) << tail(out);
+  EXPECT_NE(out.find("1 offboard losses"), std::string::npos) << tail(out);
+  EXPECT_EQ(json_field(summary, "collision"), "false") << summary;
+  EXPECT_EQ(json_field(summary, "end_reason"), "\"timeout\"") << summary;
+}
+
+}  // namespace
