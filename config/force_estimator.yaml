@@ -5,6 +5,9 @@
 #
 # Component (ForceEstimatorComponentConfig), top level:
 #   odometry_decimation: 1         # [1, 100]: publish odometry every N-th IMU sample
+#   thrust_source: rotor_speeds    # rotor_speeds | commanded_setpoint (no ESC telemetry: the
+#                                  # NMPC's trajectory_setpoint.thrust; less accurate, docs/hardware.md)
+#   commanded_thrust_lead_s: 0.0   # [0, 1]: shift of the setpoint thrust's stamp (0 measured best)
 estimator:
   vehicle:
     mass_kg: 0.745                 # nominal mass: forces are per this mass

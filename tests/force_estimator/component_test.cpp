@@ -341,6 +341,9 @@ TEST(ForceEstimatorComponentConfig, LoadsStrictlyAndNamesBadKeys) {
   EXPECT_NE(unknown.find("unknown key 'odometry_rate'"), std::string::npos) << unknown;
   const std::string nested = config_error("estimator: {window: {size: 1}}");
   EXPECT_NE(nested.find("estimator.window.size"), std::string::npos) << nested;
+  EXPECT_EQ(config_error("thrust_source: commanded_setpoint\ncommanded_thrust_lead_s: 0.1"), "");
+  const std::string source = config_error("thrust_source: esc");
+  EXPECT_NE(source.find("thrust_source"), std::string::npos) << source;
 
   LockstepBus bus;
   ForceEstimatorComponentConfig c;

@@ -80,6 +80,7 @@ struct Hover {
   Vec3 accel_bias{0.05, -0.03, 0.08};
   Vec3 force{0.0, 0.0, 0.0};  // world external force
   double thrust_scale = 1.0;
+  bool commanded_thrust = false;  // feed the thrust with add_commanded_thrust (no rotor speeds)
   double w_hover() const {
     return std::sqrt(cfg.mass_kg * (kGravity - force.z()) / (4.0 * cfg.thrust_coefficient));
   }
@@ -95,8 +96,13 @@ struct Hover {
       m.accel = Vec3(0, 0, kGravity) + accel_bias + 0.02 * Vec3(n(rng), n(rng), n(rng));
       m.gyro = 0.002 * Vec3(n(rng), n(rng), n(rng));
       est->add_imu(m);
-      if (t % (10 * kNsPerMs) == 0)
-        est->add_rotor_speeds({t, Eigen::Vector4d::Constant(w_hover() * thrust_scale)});
+      if (t % (10 * kNsPerMs) == 0) {
+        const double w = w_hover() * thrust_scale;
+        if (commanded_thrust)
+          est->add_commanded_thrust(t, 4.0 * cfg.thrust_coefficient * w * w / cfg.mass_kg);
+        else
+          est->add_rotor_speeds({t, Eigen::Vector4d::Constant(w)});
+      }
       if (poses && t % (50 * kNsPerMs) == 0)
         est->add_pose({t, Vec3(0, 0, 1) + 0.003 * Vec3(n(rng), n(rng), n(rng)),
                        Eigen::Quaterniond::Identity(), 0.01, 0.005});
@@ -129,6 +135,25 @@ TEST(Estimator, InitialisesFromTheFirstPoseAndConverges) {
   EXPECT_LT((od.position - Vec3(0, 0, 1)).norm(), 0.02);
   EXPECT_EQ(od.status, EstimateStatus::kOk);
   EXPECT_EQ(est.drops().total(), 0);
+}
+
+TEST(Estimator, ACommandedThrustFeedsTheSameDynamicsAsRotorSpeeds) {
+  // Without ESC telemetry: the same thrust as a commanded value gives the same estimates.
+  Hover a, b;
+  a.force = b.force = Vec3(0, 0, -1.0);
+  b.commanded_thrust = true;
+  SlidingWindowEstimator ea(a.cfg), eb(b.cfg);
+  std::vector<ForceEstimate> oa, ob;
+  a.run(&ea, 0, 4 * kNsPerSec, &oa);
+  b.run(&eb, 0, 4 * kNsPerSec, &ob);
+  ASSERT_EQ(oa.size(), ob.size());
+  for (size_t i = 0; i < oa.size(); ++i) EXPECT_TRUE(oa[i].force.isApprox(ob[i].force, 1e-9)) << i;
+  EXPECT_NEAR(ob.back().force.z(), -1.0, 0.08);
+  eb.add_commanded_thrust(5 * kNsPerSec, std::nan(""));
+  eb.add_commanded_thrust(5 * kNsPerSec, -1.0);
+  eb.add_commanded_thrust(kNsPerSec, 9.8);
+  EXPECT_EQ(eb.drops().rotor_invalid, 2);
+  EXPECT_EQ(eb.drops().rotor_out_of_order, 1);
 }
 
 TEST(Estimator, VerticalForceIsSeparatedFromTheBias) {

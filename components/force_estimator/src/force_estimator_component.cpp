@@ -58,6 +58,12 @@ ForceEstimatorComponentConfig ForceEstimatorComponentConfig::load(const ConfigNo
   c.estimator = EstimatorConfig::load(root.child("estimator"));
   c.statistics = ForceStatisticsOptions::load(root.child("statistics"));
   c.odometry_decimation = root.get<int>("odometry_decimation", c.odometry_decimation, in_range(1, 100));
+  const std::string source =
+      root.get<std::string>("thrust_source", "rotor_speeds", one_of({"rotor_speeds", "commanded_setpoint"}));
+  c.thrust_source = source == "rotor_speeds" ? ForceEstimatorComponentConfig::ThrustSource::kRotorSpeeds
+                                             : ForceEstimatorComponentConfig::ThrustSource::kCommandedSetpoint;
+  c.commanded_thrust_lead_s =
+      root.get<double>("commanded_thrust_lead_s", c.commanded_thrust_lead_s, in_range(0.0, 1.0));
   return c;
 }
 
@@ -69,7 +75,11 @@ ForceEstimatorComponent::ForceEstimatorComponent(Bus& bus, const ForceEstimatorC
   force_pub_ = bus_.advertise<msg::ExternalForce>("external_force");
   odom_pub_ = bus_.advertise<msg::Odometry>("odometry");
   bus_.subscribe<msg::Imu>("imu", [this](const msg::Imu& m) { on_imu(m); });
-  bus_.subscribe<msg::RotorSpeeds>("rotor_speeds", [this](const msg::RotorSpeeds& m) { on_rotor_speeds(m); });
+  if (config_.thrust_source == ForceEstimatorComponentConfig::ThrustSource::kRotorSpeeds)
+    bus_.subscribe<msg::RotorSpeeds>("rotor_speeds", [this](const msg::RotorSpeeds& m) { on_rotor_speeds(m); });
+  else
+    bus_.subscribe<msg::TrajectorySetpoint>("trajectory_setpoint",
+                                            [this](const msg::TrajectorySetpoint& m) { on_setpoint(m); });
   bus_.subscribe<msg::PoseMeasurement>("pose_measurement",
                                        [this](const msg::PoseMeasurement& m) { on_pose(m); });
 }
@@ -90,6 +100,14 @@ void ForceEstimatorComponent::on_imu(const msg::Imu& m) {
     odom_skip_ = 0;
     publish_odometry();
   }
+}
+
+void ForceEstimatorComponent::on_setpoint(const msg::TrajectorySetpoint& m) {
+  if (!m.attitude_valid()) return;  // a stop / hold setpoint carries no thrust
+  const TimeNs stamp = m.header().stamp_ns() + from_sec(config_.commanded_thrust_lead_s);
+  const DropCounters before = estimator_.drops();
+  estimator_.add_commanded_thrust(stamp, m.thrust());
+  if (estimator_.drops().total() != before.total()) report_drop("trajectory_setpoint thrust", before, stamp);
 }
 
 void ForceEstimatorComponent::on_rotor_speeds(const msg::RotorSpeeds& m) {

@@ -156,11 +156,26 @@ void SlidingWindowEstimator::add_rotor_speeds(const RotorSpeedMeasurement& m) {
     ++(m.stamp == *last_rotor_ ? drops_.rotor_duplicate : drops_.rotor_out_of_order);
     return;
   }
-  last_rotor_ = m.stamp;
-  thrust_.push_back({m.stamp, config_.thrust_coefficient * m.speeds.squaredNorm() / config_.mass_kg});
+  push_thrust(m.stamp, config_.thrust_coefficient * m.speeds.squaredNorm() / config_.mass_kg);
+}
+
+void SlidingWindowEstimator::add_commanded_thrust(TimeNs stamp, double thrust_mps2) {
+  if (!std::isfinite(thrust_mps2) || thrust_mps2 < 0) {
+    ++drops_.rotor_invalid;
+    return;
+  }
+  if (last_rotor_ && stamp <= *last_rotor_) {
+    ++(stamp == *last_rotor_ ? drops_.rotor_duplicate : drops_.rotor_out_of_order);
+    return;
+  }
+  push_thrust(stamp, thrust_mps2);
+}
+
+void SlidingWindowEstimator::push_thrust(TimeNs stamp, double thrust_mps2) {
+  last_rotor_ = stamp;
+  thrust_.push_back({stamp, thrust_mps2});
   if (!initialized())
-    while (thrust_.size() > 2 && to_sec(m.stamp - thrust_.front().stamp) > config_.buffer_s)
-      thrust_.pop_front();
+    while (thrust_.size() > 2 && to_sec(stamp - thrust_.front().stamp) > config_.buffer_s) thrust_.pop_front();
 }
 
 void SlidingWindowEstimator::add_pose(const PoseMeasurement& m) {

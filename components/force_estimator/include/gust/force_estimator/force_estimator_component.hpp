@@ -7,6 +7,14 @@
 //     a keyframe at a pose time waits until IMU samples cover that time.
 //   rotor_speeds (msg::RotorSpeeds, 100 Hz): exactly 4 entries (rad/s, >= 0, the
 //     simulator's / mixer's rotor order); buffered for the dynamics factor.
+//   Without rotor speeds (`thrust_source: commanded_setpoint`, a vehicle without ESC
+//     telemetry, docs/hardware.md): rotor_speeds is not read; the dynamics factor takes the
+//     collective thrust the NMPC commands instead, trajectory_setpoint.thrust (m/s^2, when
+//     attitude_valid) stamped header stamp + `commanded_thrust_lead_s` (default 0: the
+//     setpoint's stamp; 0.2, the NMPC's setpoint_lead_s, measured worse). What the
+//     vehicle's controller does beyond that command (its tracking corrections, motor lag)
+//     then reads as external force: less accurate, measured in docs/hardware.md (wind
+//     corridor: body-z force RMS error 0.13 m/s^2 against 0.014 with rotor speeds).
 //   pose_measurement (msg::PoseMeasurement, 20 Hz): world-frame pose with its sigmas
 //     (<= 0 or non-finite: the configured ones). Buffered; a pose that arrives after the
 //     IMU already covers its stamp (sensor latency) becomes a keyframe at once.
@@ -58,6 +66,9 @@ struct ForceEstimatorComponentConfig {
   EstimatorConfig estimator;    // section `estimator` (EstimatorConfig::load)
   ForceStatisticsOptions statistics;  // section `statistics` (nominal force, residual bound)
   int odometry_decimation = 1;  // `odometry_decimation`, in [1, 100]: publish every N-th IMU sample
+  enum class ThrustSource { kRotorSpeeds, kCommandedSetpoint };
+  ThrustSource thrust_source = ThrustSource::kRotorSpeeds;  // `thrust_source`: rotor_speeds | commanded_setpoint
+  double commanded_thrust_lead_s = 0.0;  // `commanded_thrust_lead_s`, in [0, 1]
 
   // Reads the whole file (top-level keys above); throws ConfigError naming the key.
   static ForceEstimatorComponentConfig load(const ConfigNode& root);
@@ -94,6 +105,7 @@ class ForceEstimatorComponent {
  private:
   void on_imu(const msg::Imu& m);
   void on_rotor_speeds(const msg::RotorSpeeds& m);
+  void on_setpoint(const msg::TrajectorySetpoint& m);
   void on_pose(const msg::PoseMeasurement& m);
   void process();
   void publish_force(const ForceEstimate& e, const SolveSummary& s);

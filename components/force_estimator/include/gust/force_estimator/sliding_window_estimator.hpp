@@ -69,6 +69,11 @@ class SlidingWindowEstimator {
 
   void add_imu(const ImuMeasurement& m);
   void add_rotor_speeds(const RotorSpeedMeasurement& m);
+  // Without rotor speeds (no ESC telemetry): a commanded mass-normalised collective thrust
+  // (m/s^2, along body z) at `stamp`, e.g. the NMPC's setpoint thrust. Feeds the same
+  // dynamics factor as add_rotor_speeds (use one or the other); non-finite or negative
+  // values and out-of-order stamps are dropped and counted as rotor samples.
+  void add_commanded_thrust(TimeNs stamp, double thrust_mps2);
   void add_pose(const PoseMeasurement& m);
 
   // Creates every keyframe the buffered data allows and solves after each one; appends
@@ -123,6 +128,7 @@ class SlidingWindowEstimator {
 
   std::deque<ImuMeasurement> imu_;
   std::deque<ThrustSample> thrust_;
+  void push_thrust(TimeNs stamp, double thrust_mps2);
   std::deque<PoseMeasurement> poses_;  // accepted, not yet turned into keyframes
   std::optional<TimeNs> last_imu_, last_rotor_, last_pose_;
   DropCounters drops_;
