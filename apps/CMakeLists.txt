@@ -79,3 +79,8 @@ if(TARGET gust_ros2_bridge_component)
   gust_app(gust_ros2_bridge gust_ros2_bridge.cpp)
   target_link_libraries(gust_ros2_bridge PRIVATE gust_ros2_bridge_component)
 endif()
+# The PX4 flight-controller interface (uXRCE-DDS).
+if(TARGET gust_px4_component)
+  gust_app(gust_px4 gust_px4.cpp)
+  target_link_libraries(gust_px4 PRIVATE gust_px4_component)
+endif()

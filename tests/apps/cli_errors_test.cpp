@@ -52,6 +52,7 @@ std::vector<AppCli> apps() {
       {"gust_record", {"-o", out}, {}},
       {"gust_viz", {}, {}},
       {"gust_ros2_bridge", {}, {}},
+      {"gust_px4", {}, {}},
       {"gust_replay", {kScenario, "--lockstep"}, {}, false},
       {"gust_topic", {}, {"list"}, false},
       {"gust_launch", {kLaunch, "--dry-run"}, {}, false},

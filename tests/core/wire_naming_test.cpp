@@ -27,6 +27,10 @@ TEST(WireNaming, StandardRos2TypesAreRosTopicsInEitherNaming) {
     EXPECT_EQ(wire_topic_name("camera/points", "sensor_msgs::msg::dds_::PointCloud2_", n), "rt/camera/points");
     EXPECT_EQ(wire_type_name("sensor_msgs::msg::dds_::PointCloud2_", n), "sensor_msgs::msg::dds_::PointCloud2_");
   }
+  // PX4's topics are already in ROS 2 form (gust_px4 resolves "/rt/fmu/out/..."): never "rt/rt/".
+  for (const WireNaming n : {WireNaming::kGust, WireNaming::kRos2})
+    EXPECT_EQ(wire_topic_name("rt/fmu/out/vehicle_odometry", "px4_msgs::msg::dds_::VehicleOdometry_", n),
+              "rt/fmu/out/vehicle_odometry");
   EXPECT_TRUE(is_ros2_type_name("nav_msgs::msg::dds_::Odometry_"));
   EXPECT_TRUE(is_ros2_type_name("gust_msgs::msg::dds_::Imu_"));
   EXPECT_FALSE(is_ros2_type_name("gust::msg::Imu"));

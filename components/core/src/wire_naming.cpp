@@ -43,6 +43,9 @@ std::string wire_type_name(const std::string& type_name, WireNaming naming) {
 }
 
 std::string wire_topic_name(const std::string& topic, const std::string& type_name, WireNaming naming) {
+  // A topic already in ROS 2 form (gust_px4's "/rt/fmu/out/...": the Micro XRCE-DDS
+  // Agent's names) is taken as it is.
+  if (starts_with(topic, kRos2TopicPrefix)) return topic;
   if (naming == WireNaming::kRos2 || is_ros2_type_name(type_name)) return kRos2TopicPrefix + topic;
   return topic;
 }

@@ -3,6 +3,7 @@
 #include "commonPubSubTypes.h"
 #include "controlPubSubTypes.h"
 #include "estimationPubSubTypes.h"
+#include "flight_controllerPubSubTypes.h"
 #include "gust/msgs/message_type.hpp"
 #include "mapPubSubTypes.h"
 #include "planningPubSubTypes.h"
@@ -19,7 +20,8 @@ template <class T>
 constexpr QosClass default_qos() {
   if constexpr (std::is_same_v<T, msg::Goal> || std::is_same_v<T, msg::ReferencePath> ||
                 std::is_same_v<T, msg::Corridor> || std::is_same_v<T, msg::OccupancyMap> ||
-                std::is_same_v<T, msg::PlannerStatus> || std::is_same_v<T, msg::SimEvent>) {
+                std::is_same_v<T, msg::PlannerStatus> || std::is_same_v<T, msg::SimEvent> ||
+                std::is_same_v<T, msg::OffboardStatus>) {
     return QosClass::kLatched;
   } else if constexpr (std::is_same_v<T, msg::TrajectorySetpoint> || std::is_same_v<T, msg::NmpcStatus> ||
                        std::is_same_v<T, msg::ExternalForce>) {
@@ -72,6 +74,7 @@ const std::vector<TopicInfo>& topic_catalog() {
       {"planner_status", &message_type<msg::PlannerStatus>(), "planner FSM state, on change (frontend)"},
       {"ground_truth", &message_type<msg::GroundTruth>(), "truth for evaluation only, 100 Hz (sim)"},
       {"sim_events", &message_type<msg::SimEvent>(), "collision / goal / timeout events (sim)"},
+      {"offboard_status", &message_type<msg::OffboardStatus>(), "PX4 offboard handshake state, on change + 2 Hz (px4)"},
   };
   return catalog;
 }

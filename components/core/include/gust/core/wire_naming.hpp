@@ -34,7 +34,7 @@ bool is_ros2_type_name(const std::string& type_name);
 // The DDS type name of Gust type `type_name` ("gust::msg::Imu") under `naming`.
 std::string wire_type_name(const std::string& type_name, WireNaming naming);
 // The DDS topic name of resolved topic `topic` ("uav1/imu", Bus::resolve) carrying type
-// `type_name` under `naming`.
+// `type_name` under `naming`. A topic that already starts with "rt/" is left as it is.
 std::string wire_topic_name(const std::string& topic, const std::string& type_name, WireNaming naming);
 
 // What a name seen on the wire is in Gust's terms, for tools (gust_topic list / echo).
