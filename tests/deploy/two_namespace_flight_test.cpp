@@ -293,7 +293,7 @@ TEST(TwoNamespaceFlight, ThroughADiscoveryServerWithoutMulticastReachTheGoal) {
 // DDS 2.9 abort is gone) it passed 2 of 5 runs on the loaded 2-core machine. In the
 // failing runs the sim's data never reached the processes (the force estimator got no imu,
 // the sim timed out at rest) or a healthcheck failed, with no security error logged. The
-// same processes started by hand in two namespaces like these flew each time (3 of 3).
+// same processes started by hand in two namespaces like these flew both times tried.
 TEST(TwoNamespaceFlight, DISABLED_WithSecurityTheFlightReachesTheGoalAndTheVethCarriesNoPlaintext) {
   const std::string keystore = gust::testing::make_keystore("deploy_secure_keystore");
   Plaintext seen;
