@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   std::string scenario_path;
   bool json = false;
   bool no_esc = false;
+  bool refuse_hold = false;
   double duration_s = 0.0;
   double stop_heartbeat_check_s = 0.0;
   gust::add_common_options(cli, &opt, false);
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   cli.add_option("--offboard-loss-timeout", stop_heartbeat_check_s, "PX4's COM_OF_LOSS_T in s (default 1)")
       ->check(CLI::PositiveNumber);
   cli.add_flag("--no-esc-status", no_esc, "do not stream esc_status (a PX4 without ESC telemetry)");
+  cli.add_flag("--refuse-hold", refuse_hold, "deny DO_SET_MODE Hold (to test the heartbeat-loss backstop)");
   cli.add_flag("--json", json, "print the run summary as one JSON line at the end");
   if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
   return gust::run_main("gust_px4_peer", opt, [&]() -> int {
@@ -35,6 +37,7 @@ int main(int argc, char** argv) {
     if (duration_s > 0) scenario.time_limit_s = duration_s;
     gust::px4::testing::Px4PeerOptions options;
     options.esc_status = !no_esc;
+    options.accept_hold = !refuse_hold;
     if (stop_heartbeat_check_s > 0) options.offboard_loss_timeout_s = stop_heartbeat_check_s;
     const auto& stop = gust::install_stop_signals();
     gust::DdsBus bus(gust::make_dds_options(opt, "gust_px4_peer"));
@@ -46,9 +49,9 @@ int main(int argc, char** argv) {
     peer.wait_for_events_acknowledged(2 * gust::kNsPerSec);
     const auto& c = peer.counters();
     spdlog::info("px4 peer: {} heartbeats, {} setpoints flown ({} ignored outside offboard), offboard {} accepted / "
-                 "{} refused, {} offboard losses",
+                 "{} refused, {} holds commanded, {} offboard losses",
                  c.heartbeats, c.setpoints_flown, c.setpoints_ignored, c.mode_accepted, c.mode_rejected,
-                 c.offboard_losses);
+                 c.hold_accepted, c.offboard_losses);
     const std::string summary = peer.simulator().summary().to_json();
     spdlog::info("summary: {}", summary);
     if (json) std::cout << summary << std::endl;

@@ -31,7 +31,8 @@ struct Harness {
       if (setpoints) machine.on_setpoint(t);
       if (auto c = machine.update(t)) {
         commands.push_back(*c);
-        if (px4_obeys && c->command == kCmdDoSetMode) nav_state = kNavStateOffboard;
+        if (px4_obeys && c->command == kCmdDoSetMode)
+          nav_state = c->param2 == kPx4CustomMainModeAuto ? kNavStateAutoLoiter : kNavStateOffboard;
         if (px4_obeys && c->command == kCmdComponentArmDisarm) armed = true;
       }
       if (machine.heartbeat_due(t)) ++heartbeats;
@@ -87,6 +88,7 @@ TEST(OffboardStateMachine, ANmpcTimeoutStopsTheHeartbeatAndLatches) {
   Harness h;
   h.run_for(2500 * kMs);
   ASSERT_EQ(h.machine.state(), OffboardState::kOffboard);
+  h.px4_obeys = false;
   h.setpoints = false;
   h.run_for(290 * kMs);
   EXPECT_EQ(h.machine.state(), OffboardState::kOffboard) << "within setpoint_timeout_s (0.3 s)";
@@ -94,11 +96,26 @@ TEST(OffboardStateMachine, ANmpcTimeoutStopsTheHeartbeatAndLatches) {
   EXPECT_EQ(h.machine.state(), OffboardState::kGustFailed);
   EXPECT_FALSE(h.machine.heartbeat());
   EXPECT_NE(h.machine.reason().find("heartbeat stopped"), std::string::npos) << h.machine.reason();
+  // Hold is asked of PX4 at once (AUTO/LOITER), again every command_retry_s while PX4
+  // (which does not obey here) stays in offboard.
+  ASSERT_FALSE(h.commands.empty());
+  EXPECT_EQ(h.commands.back().command, kCmdDoSetMode);
+  EXPECT_EQ(h.commands.back().param2, kPx4CustomMainModeAuto);
+  EXPECT_EQ(h.commands.back().param3, kPx4CustomSubModeAutoLoiter);
+  EXPECT_EQ(h.machine.hold_requests(), 1u);
+  h.setpoints = false;
+  h.run_for(1000 * kMs);
+  EXPECT_EQ(h.machine.hold_requests(), 3u) << "retried at 0.5 s";
+  h.nav_state = kNavStateAutoLoiter;  // PX4's failsafe (or the Hold) took over
+  h.run_for(1000 * kMs);
+  EXPECT_LE(h.machine.hold_requests(), 4u) << "no more Hold requests once PX4 left offboard";
+  const uint64_t holds = h.machine.hold_requests();
   const int beats = h.heartbeats;
   h.setpoints = true;  // a restarted NMPC
   h.run_for(3000 * kMs);
   EXPECT_EQ(h.heartbeats, beats) << "no heartbeat after the failure: PX4's failsafe keeps the vehicle";
   EXPECT_EQ(h.machine.state(), OffboardState::kGustFailed);
+  EXPECT_EQ(h.machine.hold_requests(), holds);
 }
 
 TEST(OffboardStateMachine, LeavingOffboardIsAHoldThatIsNeverUndoneByGust) {

@@ -20,7 +20,7 @@ using testing::Px4Peer;
 struct Flight {
   LockstepBus bus{"uav1", 1'700'000'000 * kNsPerSec};
   sim::Scenario scenario = sim::load_scenario_file(GUST_SOURCE_DIR "/config/scenarios/hover.yaml", std::nullopt);
-  Px4Peer peer{bus, scenario};
+  Px4Peer peer;
   Px4Component px4{bus, Px4ComponentConfig{}};
   Publisher<msg::TrajectorySetpoint> nmpc = bus.advertise<msg::TrajectorySetpoint>("trajectory_setpoint",
                                                                                     AdvertiseOptions{{}, 100});
@@ -32,7 +32,7 @@ struct Flight {
   std::vector<msg::OffboardStatus> statuses;
   uint64_t heartbeats = 0;
 
-  Flight() {
+  explicit Flight(const testing::Px4PeerOptions& peer_options = {}) : peer(bus, scenario, peer_options) {
     bus.subscribe<msg::PoseMeasurement>("pose_measurement", [this](const msg::PoseMeasurement& m) { poses.push_back(m); });
     bus.subscribe<msg::Imu>("imu", [this](const msg::Imu& m) { imus.push_back(m); });
     bus.subscribe<msg::RotorSpeeds>("rotor_speeds", [this](const msg::RotorSpeeds& m) { rotors.push_back(m); });
@@ -87,8 +87,28 @@ TEST(Px4Component, HandshakesIntoOffboardAndFliesTheSetpointsThroughPx4) {
   EXPECT_GT(f.px4.clock().offset(), 0);
 }
 
-TEST(Px4Component, WhenTheNmpcStopsTheHeartbeatStopsAndPx4FallsBack) {
+TEST(Px4Component, WhenTheNmpcStopsPx4IsAskedToHoldAtOnce) {
   Flight f;
+  f.bus.run_for(4 * kNsPerSec);
+  ASSERT_EQ(f.px4.state_machine().state(), OffboardState::kOffboard);
+  f.hold_at += Eigen::Vector3d(1.0, 0.0, 0.0);  // moving when the NMPC dies
+  f.bus.run_for(300 * kNsPerMs);
+  f.nmpc_on = false;
+  f.bus.run_for(400 * kNsPerMs);
+  EXPECT_EQ(f.px4.state_machine().state(), OffboardState::kGustFailed);
+  EXPECT_FALSE(f.statuses.back().heartbeat());
+  EXPECT_EQ(f.peer.nav_state(), kNavStateAutoLoiter) << "Hold within setpoint_timeout_s, not COM_OF_LOSS_T later";
+  EXPECT_EQ(f.peer.counters().hold_accepted, 1u);
+  f.bus.run_for(3 * kNsPerSec);
+  EXPECT_EQ(f.peer.counters().offboard_losses, 0u);
+  EXPECT_EQ(f.peer.counters().hold_accepted, 1u) << "no Hold requests once PX4 left offboard";
+  EXPECT_LT(f.peer.simulator().truth().velocity.norm(), 0.05) << "the vehicle braked and holds";
+}
+
+TEST(Px4Component, WhenPx4RefusesTheHoldTheStoppedHeartbeatIsTheBackstop) {
+  testing::Px4PeerOptions refusing;
+  refusing.accept_hold = false;
+  Flight f(refusing);
   f.bus.run_for(4 * kNsPerSec);
   ASSERT_EQ(f.px4.state_machine().state(), OffboardState::kOffboard);
   f.nmpc_on = false;
@@ -98,6 +118,7 @@ TEST(Px4Component, WhenTheNmpcStopsTheHeartbeatStopsAndPx4FallsBack) {
   EXPECT_FALSE(f.statuses.back().heartbeat());
   const uint64_t beats = f.heartbeats;
   EXPECT_EQ(f.peer.nav_state(), kNavStateOffboard) << "PX4 waits COM_OF_LOSS_T (1 s)";
+  EXPECT_GE(f.px4.state_machine().commands_rejected(), 1u) << "the refused Hold was acknowledged as such";
   f.bus.run_for(1500 * kNsPerMs);
   EXPECT_EQ(f.heartbeats, beats);
   EXPECT_EQ(f.peer.nav_state(), kNavStateAutoLoiter) << "PX4's own failsafe holds";

@@ -56,7 +56,7 @@ TEST(Px4Flight, TheStackFliesTheWindCorridorThroughGustPx4ToTheGoal) {
   EXPECT_GT(std::stod(json_field(summary, "min_clearance_m")), 0.0) << summary;
   // The handshake went the PX4 way: heartbeat, offboard accepted once, armed, no loss.
   EXPECT_NE(out.find("px4: ARMING -> OFFBOARD: PX4 armed in offboard"), std::string::npos) << tail(out);
-  EXPECT_NE(out.find("offboard 1 accepted / 0 refused, 0 offboard losses"), std::string::npos) << tail(out);
+  EXPECT_NE(out.find("offboard 1 accepted / 0 refused, 0 holds commanded, 0 offboard losses"), std::string::npos) << tail(out);
   // Every stream arrived. Samples a real-time stall made stale (more than 0.5 s off
   // PX4's clock: on this shared 2-core machine the peer or gust_px4 is sometimes starved
   // for a second) are dropped by gust_px4's clock check; that share is printed, and
@@ -77,7 +77,7 @@ TEST(Px4Flight, TheStackFliesTheWindCorridorThroughGustPx4ToTheGoal) {
     EXPECT_EQ(started_pids(out, name).size(), 1u) << name << "\n" << tail(out);
 }
 
-TEST(Px4Flight, KillingTheNmpcStopsTheHeartbeatAndPx4sFailsafeHolds) {
+TEST(Px4Flight, KillingTheNmpcMakesPx4HoldAtOnce) {
   const std::string logs = std::filesystem::absolute("px4_nmpc_kill_logs").string();
   std::filesystem::remove_all(logs);
   ChildProcess launch(args("111", logs, {"nmpc.restart=never", "nmpc.required=false",
@@ -100,11 +100,13 @@ TEST(Px4Flight, KillingTheNmpcStopsTheHeartbeatAndPx4sFailsafeHolds) {
   ASSERT_EQ(rc, 0) << tail(out);
   const std::string summary = sim_summary(out);
   std::printf("nmpc killed: summary %s\n", summary.c_str());
-  // gust_px4 stopped the heartbeat, PX4 (the peer) took over after COM_OF_LOSS_T and held.
-  EXPECT_NE(out.find("-> GUST_FAILED: no NMPC setpoint for 0.30 s: heartbeat stopped"), std::string::npos)
+  // gust_px4 stopped the heartbeat and asked PX4 (the peer) for Hold at once: the vehicle
+  // braked 0.3 s after the NMPC died, not after another COM_OF_LOSS_T of stale setpoints.
+  EXPECT_NE(out.find("-> GUST_FAILED: no NMPC setpoint for 0.30 s: heartbeat stopped and Hold asked of PX4"),
+            std::string::npos)
       << tail(out);
-  EXPECT_NE(out.find("offboard heartbeat lost for COM_OF_LOSS_T: failsafe hold"), std::string::npos) << tail(out);
-  EXPECT_NE(out.find("1 offboard losses"), std::string::npos) << tail(out);
+  EXPECT_NE(out.find("nav_state 14 -> 4: DO_SET_MODE hold (AUTO_LOITER)"), std::string::npos) << tail(out);
+  EXPECT_NE(out.find("1 holds commanded, 0 offboard losses"), std::string::npos) << tail(out);
   EXPECT_EQ(json_field(summary, "collision"), "false") << summary;
   EXPECT_EQ(json_field(summary, "end_reason"), "\"timeout\"") << summary;
 }

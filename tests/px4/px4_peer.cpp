@@ -104,6 +104,16 @@ void Px4Peer::on_command(const px4m::VehicleCommand_& m) {
       result = kResultTemporarilyRejected;
       spdlog::warn("px4 peer: offboard refused: no offboard_control_mode heartbeat");
     }
+  } else if (m.command() == kCmdDoSetMode && m.param1() == kModeFlagCustomModeEnabled &&
+             m.param2() == kPx4CustomMainModeAuto && m.param3() == kPx4CustomSubModeAutoLoiter) {
+    if (options_.accept_hold) {
+      ++counters_.hold_accepted;
+      if (nav_state_ != kNavStateAutoLoiter) sim_.command_hold(now - epoch_, "PX4: DO_SET_MODE hold");
+      set_nav_state(kNavStateAutoLoiter, "DO_SET_MODE hold (AUTO_LOITER)");
+    } else {
+      result = kResultDenied;
+      spdlog::warn("px4 peer: hold refused (configured to refuse it)");
+    }
   } else if (m.command() == kCmdComponentArmDisarm) {
     armed_ = m.param1() == 1.0f;
     if (armed_) ++counters_.arm_accepted;

@@ -12,7 +12,8 @@
 // Offboard logic as PX4's commander: DO_SET_MODE offboard is REJECTED (temporarily)
 // without a live heartbeat (position control, within offboard_loss_timeout_s, PX4's
 // COM_OF_LOSS_T); ARM is accepted; trajectory_setpoint is flown only in offboard and
-// armed; when the heartbeat stops for offboard_loss_timeout_s in offboard the peer falls
+// armed; DO_SET_MODE AUTO/LOITER (Hold) is accepted (the vehicle brakes and holds)
+// unless accept_hold is off; when the heartbeat stops for offboard_loss_timeout_s in offboard the peer falls
 // back to AUTO_LOITER (the vehicle brakes and holds: sim.command_hold), as PX4's
 // COM_OBL_RC_ACT = hold. Not PX4: the vehicle starts hovering at the scenario's start
 // (PX4 would take off first) and disarmed it still holds that pose.
@@ -38,11 +39,12 @@ struct Px4PeerOptions {
   double step_rate_hz = 400.0;
   double boot_age_s = 42.0;               // PX4 was up this long when the peer started
   bool esc_status = true;                 // stream esc_status (PX4: only if configured)
+  bool accept_hold = true;                // DO_SET_MODE AUTO/LOITER: Hold (false: denied)
 };
 
 struct Px4PeerCounters {
   uint64_t heartbeats = 0, setpoints_flown = 0, setpoints_ignored = 0;
-  uint64_t mode_accepted = 0, mode_rejected = 0, arm_accepted = 0, offboard_losses = 0;
+  uint64_t mode_accepted = 0, mode_rejected = 0, arm_accepted = 0, offboard_losses = 0, hold_accepted = 0;
 };
 
 class Px4Peer {

@@ -180,6 +180,7 @@ px4m::VehicleCommand_ make_vehicle_command(const OffboardCommand& c, uint64_t px
   v.command(c.command);
   v.param1(c.param1);
   v.param2(c.param2);
+  v.param3(c.param3);
   v.target_system(t.target_system);
   v.target_component(t.target_component);
   v.source_system(t.source_system);

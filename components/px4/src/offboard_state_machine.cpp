@@ -159,10 +159,21 @@ void OffboardStateMachine::follow_px4(TimeNs now) {
   }
 }
 
+std::optional<OffboardCommand> OffboardStateMachine::hold_request(TimeNs now, bool px4_live) {
+  // Only while PX4 still flies offboard: once it left (Hold, its failsafe, a pilot) it decides.
+  if (!px4_live || nav_state_ != kNavStateOffboard) return std::nullopt;
+  if (last_command_ && now - *last_command_ < from_sec(options_.command_retry_s)) return std::nullopt;
+  last_command_ = now;
+  ++commands_sent_;
+  ++hold_requests_;
+  return OffboardCommand{kCmdDoSetMode, kModeFlagCustomModeEnabled, kPx4CustomMainModeAuto,
+                         kPx4CustomSubModeAutoLoiter};
+}
+
 std::optional<OffboardCommand> OffboardStateMachine::update(TimeNs now) {
   const bool px4_live = have_status_ && now - last_status_ <= from_sec(options_.px4_timeout_s);
   const bool setpoints_live = have_setpoint_ && now - last_setpoint_ <= from_sec(options_.setpoint_timeout_s);
-  if (state_ == OffboardState::kGustFailed) return std::nullopt;  // latched (see the header)
+  if (state_ == OffboardState::kGustFailed) return hold_request(now, px4_live);  // latched (see the header)
   if (!px4_live) {
     if (state_ != OffboardState::kWaitingForPx4)
       go(OffboardState::kWaitingForPx4, now,
@@ -178,8 +189,8 @@ std::optional<OffboardCommand> OffboardStateMachine::update(TimeNs now) {
   if (!setpoints_live) {
     go(OffboardState::kGustFailed, now,
        "no NMPC setpoint for " + seconds(options_.setpoint_timeout_s) +
-           ": heartbeat stopped, PX4's offboard-loss failsafe takes over");
-    return std::nullopt;
+           ": heartbeat stopped and Hold asked of PX4 (it brakes now; its offboard-loss failsafe is the backstop)");
+    return hold_request(now, true);
   }
   follow_px4(now);
 

@@ -9,7 +9,7 @@ uint32 OFFBOARD_REQUESTING_OFFBOARD=3  # VEHICLE_CMD_DO_SET_MODE (offboard) sent
 uint32 OFFBOARD_ARMING=4  # VEHICLE_CMD_COMPONENT_ARM_DISARM sent until PX4 is armed
 uint32 OFFBOARD_ACTIVE=5  # PX4 in offboard and armed: it flies Gust's setpoints
 uint32 OFFBOARD_PX4_HOLD=6  # PX4 left offboard (pilot, PX4 failsafe): Gust holds, reports
-uint32 OFFBOARD_GUST_FAILED=7  # no NMPC setpoint within the timeout: heartbeat stopped
+uint32 OFFBOARD_GUST_FAILED=7  # no NMPC setpoint within the timeout: Hold asked, heartbeat stopped
 
 gust_msgs/Header header
 uint32 state  # enum OffboardState (constants above)

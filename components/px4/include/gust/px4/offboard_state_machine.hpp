@@ -27,9 +27,12 @@
 //                         loss (once it has flown the vehicle, engage = auto is spent); it
 //                         keeps streaming so a pilot can switch back (-> kOffboard), and
 //                         reports the hold.
-//   kGustFailed           no NMPC setpoint for setpoint_timeout_s while streaming: the
-//                         heartbeat STOPS, so PX4's offboard-loss failsafe takes over
-//                         after COM_OF_LOSS_T. Latched: a restarted NMPC does not put the
+//   kGustFailed           no NMPC setpoint for setpoint_timeout_s while streaming: Gust
+//                         asks PX4 for Hold at once (VEHICLE_CMD_DO_SET_MODE AUTO/LOITER,
+//                         every command_retry_s while PX4 is still in offboard), so the
+//                         vehicle brakes now instead of flying the last setpoint, and the
+//                         heartbeat STOPS, so PX4's offboard-loss failsafe takes over after
+//                         COM_OF_LOSS_T even if PX4 refuses or never hears the Hold. Latched: a restarted NMPC does not put the
 //                         vehicle back into offboard by itself (restart gust_px4, or a
 //                         pilot re-engages); when PX4 is no longer in offboard the state
 //                         is reported but nothing else changes.
@@ -78,7 +81,7 @@ struct OffboardTransition {
 // What the caller sends now.
 struct OffboardCommand {
   uint32_t command = 0;  // kCmdDoSetMode or kCmdComponentArmDisarm (px4_topics.hpp)
-  float param1 = 0, param2 = 0;
+  float param1 = 0, param2 = 0, param3 = 0;
 };
 
 class OffboardStateMachine {
@@ -109,10 +112,12 @@ class OffboardStateMachine {
   bool armed() const { return armed_; }
   uint64_t commands_sent() const { return commands_sent_; }
   uint64_t commands_rejected() const { return commands_rejected_; }
+  uint64_t hold_requests() const { return hold_requests_; }  // DO_SET_MODE Hold sent in kGustFailed
 
  private:
   void go(OffboardState to, TimeNs at, std::string reason);
   void follow_px4(TimeNs now);
+  std::optional<OffboardCommand> hold_request(TimeNs now, bool px4_live);
 
   OffboardOptions options_;
   OffboardState state_ = OffboardState::kWaitingForPx4;
@@ -131,6 +136,7 @@ class OffboardStateMachine {
   std::optional<TimeNs> next_heartbeat_;
   uint64_t commands_sent_ = 0;
   uint64_t commands_rejected_ = 0;
+  uint64_t hold_requests_ = 0;
 };
 
 }  // namespace gust::px4

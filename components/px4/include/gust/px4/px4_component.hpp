@@ -24,9 +24,10 @@
 // with PX4's time of now.
 // Offboard handshake and failsafe (gust/px4/offboard_state_machine.hpp): heartbeat before
 // and during offboard; with engage = auto it asks for offboard then arms. If the NMPC
-// stops (no setpoint for setpoint_timeout_s) the heartbeat STOPS, and PX4's own
-// offboard-loss failsafe (COM_OF_LOSS_T, COM_OBL_RC_ACT) takes the vehicle: Gust never
-// flies a vehicle it cannot command. A vehicle_status that leaves offboard puts the state
+// stops (no setpoint for setpoint_timeout_s) it asks PX4 for Hold at once (the vehicle
+// brakes) and the heartbeat STOPS, so PX4's own offboard-loss failsafe (COM_OF_LOSS_T,
+// COM_OBL_RC_ACT) takes the vehicle even if the Hold is refused: Gust never flies a
+// vehicle it cannot command. A vehicle_status that leaves offboard puts the state
 // in PX4_HOLD (reported, logged); Gust then never asks for offboard again by itself.
 // Checks (converters.hpp): NaN / non-unit quaternion / non-NED odometry, bad IMU and ESC
 // samples, stamps the clock refuses (0, > max_jump_s off) are dropped and counted by

@@ -66,6 +66,8 @@ inline constexpr uint32_t kCmdDoSetMode = 176;         // param1 = 1 (custom mod
 inline constexpr uint32_t kCmdComponentArmDisarm = 400;  // param1 = 1 arm, 0 disarm
 inline constexpr float kModeFlagCustomModeEnabled = 1.0f;
 inline constexpr float kPx4CustomMainModeOffboard = 6.0f;
+inline constexpr float kPx4CustomMainModeAuto = 4.0f;      // with param3 = sub mode
+inline constexpr float kPx4CustomSubModeAutoLoiter = 3.0f;  // AUTO + LOITER: PX4's Hold
 // VehicleCommandAck results.
 inline constexpr uint8_t kResultAccepted = 0;
 inline constexpr uint8_t kResultTemporarilyRejected = 1;
