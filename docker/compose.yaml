@@ -11,7 +11,10 @@
 # every profile; `sim` adds gust_sim (the simulated vehicle), the recorder and the
 # scenario's goal (GUST_GOAL, kept published); `vehicle` adds only the recorder, the real
 # drivers publishing imu, rotor_speeds, pose_measurement and depth_points under the same
-# namespace and the goals coming from the ground station.
+# namespace and the goals coming from the ground station. Added to `vehicle`: `px4`
+# (gust_px4: a PX4 flight controller's odometry, IMU and ESC telemetry in, setpoints out)
+# and `ros2` (gust_ros2_bridge: ROS 2 drivers and rviz2).
+#   docker-compose -f docker/compose.yaml --profile vehicle --profile px4 --profile ros2 up
 #
 # docker/.env sets the vehicle namespace, DDS domain and DDS profile; override any of them
 # from the shell (GUST_DOMAIN=101 docker-compose ...).
@@ -193,6 +196,46 @@ services:
       <<: *gust-healthcheck-timing
       test: [CMD, gust_topic, --vehicle, "${GUST_VEHICLE:-uav1}", --domain, "${GUST_DOMAIN:-100}",
              --log-level, warn, echo, goal, --count, "1", --timeout, "8"]
+
+  # A PX4 flight controller (profile px4, with `vehicle`): gust_px4 speaks PX4's uXRCE-DDS
+  # topics (the Micro XRCE-DDS Agent runs next to it, outside this file), feeds
+  # pose_measurement, imu and rotor_speeds, and flies the NMPC's setpoints in offboard
+  # (docs/hardware.md). Never restarted by compose: a restarted gust_px4 must not put the
+  # vehicle back into offboard by itself.
+  px4:
+    <<: *gust-service
+    profiles: [px4]
+    restart: "no"
+    command: [gust_px4, --config, /opt/gust/config/px4.yaml,
+              --vehicle, "${GUST_VEHICLE:-uav1}", --domain, "${GUST_DOMAIN:-100}",
+              --log-level, "${GUST_LOG_LEVEL:-info}"]
+    volumes:
+      - ${GUST_KEYSTORE:-../build/keystore}:/etc/gust/keystore:ro
+      - ../config/px4.yaml:/opt/gust/config/px4.yaml:ro
+      - ../config/dds:/opt/gust/config/dds:ro
+    healthcheck:
+      <<: *gust-healthcheck-timing
+      # Its offboard state machine reports at 2 Hz whatever the state.
+      test: [CMD, gust_topic, --vehicle, "${GUST_VEHICLE:-uav1}", --domain, "${GUST_DOMAIN:-100}",
+             --log-level, warn, echo, offboard_status, --count, "1", --timeout, "8"]
+
+  # ROS 2 drivers and tools on the wire (profile ros2): a camera's PointCloud2, an IMU, a
+  # VIO odometry and rviz2's goal in; nav_msgs/Path and markers out (docs/ros2.md).
+  ros2_bridge:
+    <<: *gust-service
+    profiles: [ros2]
+    command: [gust_ros2_bridge, --config, /opt/gust/config/ros2_bridge.yaml,
+              --vehicle, "${GUST_VEHICLE:-uav1}", --domain, "${GUST_DOMAIN:-100}",
+              --log-level, "${GUST_LOG_LEVEL:-info}"]
+    volumes:
+      - ${GUST_KEYSTORE:-../build/keystore}:/etc/gust/keystore:ro
+      - ../config/ros2_bridge.yaml:/opt/gust/config/ros2_bridge.yaml:ro
+      - ../config/dds:/opt/gust/config/dds:ro
+    healthcheck:
+      <<: *gust-healthcheck-timing
+      # Healthy when the camera's clouds come through it.
+      test: [CMD, gust_topic, --vehicle, "${GUST_VEHICLE:-uav1}", --domain, "${GUST_DOMAIN:-100}",
+             --log-level, warn, echo, depth_points, --count, "1", --timeout, "8", --max-items, "0"]
 
 volumes:
   bags:

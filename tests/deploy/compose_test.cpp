@@ -66,13 +66,13 @@ struct LaunchProcess {
   std::vector<std::string> args;
 };
 
-std::vector<LaunchProcess> launch_processes() {
-  const YAML::Node root = YAML::LoadFile(kSource + "/config/launch/demo.yaml");
+std::vector<LaunchProcess> launch_processes(const std::string& file = "demo.yaml") {
+  const YAML::Node root = YAML::LoadFile(kSource + "/config/launch/" + file);
   std::vector<LaunchProcess> out;
   for (const auto& p : root["processes"]) {
     LaunchProcess lp;
     lp.name = p["name"].as<std::string>();
-    lp.app = p["app"].as<std::string>();
+    lp.app = p["app"] ? p["app"].as<std::string>() : p["command"].as<std::string>();
     lp.restart = p["restart"] ? p["restart"].as<std::string>() : "never";
     if (p["args"])
       for (const auto& a : p["args"]) lp.args.push_back(a.as<std::string>());
@@ -90,7 +90,7 @@ std::string option(const std::vector<std::string>& args, const std::string& flag
 TEST(ComposeFile, DockerComposeConfigAccepts) {
   const std::string compose = find_on_path("docker-compose");
   if (compose.empty()) GTEST_SKIP() << "docker-compose is not installed (scripts/setup installs it): not validated";
-  for (const std::string profile : {"sim", "vehicle"}) {
+  for (const std::string profile : {"sim", "vehicle", "px4", "ros2"}) {
     ChildProcess check({compose, "-f", kCompose, "--profile", profile, "config", "-q"}, "compose_config_" + profile + ".log");
     EXPECT_EQ(check.wait(60.0), 0) << "profile " << profile << ":\n" << check.output();
     EXPECT_EQ(check.output(), "") << "warnings for profile " << profile;
@@ -201,12 +201,23 @@ TEST(ComposeFile, EveryServiceHasTheKeystoreAndTheSecuritySwitch) {
 
 TEST(ComposeFile, ServicesAreTheLaunchFilesProcesses) {
   const auto services = gust::deploy::load_compose(kCompose);
-  const auto processes = launch_processes();
+  // demo.yaml's processes, plus the hardware interfaces of profiles px4 and ros2 (gust_px4
+  // as config/launch/px4_peer.yaml runs it; gust_ros2_bridge is in no launch file).
+  auto processes = launch_processes();
+  for (const auto& p : launch_processes("px4_peer.yaml"))
+    if (p.name == "px4") processes.push_back(p);
   std::set<std::string> service_names, process_names;
-  for (const auto& s : services) service_names.insert(s.name);
+  for (const auto& s : services)
+    if (s.name != "ros2_bridge") service_names.insert(s.name);
   for (const auto& p : processes) process_names.insert(p.name);
-  EXPECT_EQ(service_names, process_names) << "docker/compose.yaml and config/launch/demo.yaml list different processes";
-  EXPECT_EQ(service_names.size(), services.size()) << "a service name appears twice";
+  EXPECT_EQ(service_names, process_names)
+      << "docker/compose.yaml and config/launch/demo.yaml (+ px4_peer.yaml's px4) list different processes";
+  EXPECT_EQ(service_names.size() + 1, services.size()) << "a service name appears twice";
+  for (const auto& s : services) {
+    if (s.name == "px4" || s.name == "ros2_bridge") {
+      EXPECT_EQ(s.profiles, std::vector<std::string>{s.name == "px4" ? "px4" : "ros2"}) << s.name;
+    }
+  }
   const std::map<std::string, std::string> restart_of{{"never", "no"}, {"on-failure", "on-failure"}, {"always", "always"}};
   for (const auto& p : processes) {
     const auto s = std::find_if(services.begin(), services.end(), [&](const auto& x) { return x.name == p.name; });

@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
   cli.add_flag("--refuse-hold", refuse_hold, "deny DO_SET_MODE Hold (to test the heartbeat-loss backstop)");
   cli.add_flag("--json", json, "print the run summary as one JSON line at the end");
   if (const auto code = gust::parse_command_line(cli, argc, argv)) return *code;
+  // With DDS-Security the peer is the simulated vehicle: scripts/security's `sim` identity
+  // may publish and subscribe PX4's topics.
+  if (opt.identity.empty() && !opt.security.empty()) opt.identity = "sim";
   return gust::run_main("gust_px4_peer", opt, [&]() -> int {
     auto scenario = gust::sim::load_scenario_file(scenario_path, std::nullopt);
     if (duration_s > 0) scenario.time_limit_s = duration_s;

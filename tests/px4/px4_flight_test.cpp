@@ -1,6 +1,6 @@
 // The whole stack over DDS in real time with gust_px4 and the PX4-like peer in gust_sim's
 // place (config/launch/px4_peer.yaml): every sensor reaches Gust and every setpoint
-// reaches the vehicle through PX4's uXRCE-DDS topics and types. Domains 110-111.
+// reaches the vehicle through PX4's uXRCE-DDS topics and types. Domains 110-112.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -11,6 +11,7 @@
 
 #include "../common/child_process.hpp"
 #include "../launch/demo_launch.hpp"
+#include "../security/keystore.hpp"
 
 namespace {
 
@@ -109,6 +110,28 @@ TEST(Px4Flight, KillingTheNmpcMakesPx4HoldAtOnce) {
   EXPECT_NE(out.find("1 holds commanded, 0 offboard losses"), std::string::npos) << tail(out);
   EXPECT_EQ(json_field(summary, "collision"), "false") << summary;
   EXPECT_EQ(json_field(summary, "end_reason"), "\"timeout\"") << summary;
+}
+
+// DDS-Security on every process (scripts/security): gust_px4's identity `px4` may read
+// PX4's rt/fmu/out/* and write rt/fmu/in/*, the peer's (the simulated vehicle, `sim`) the
+// reverse; the handshake into offboard and the setpoints go through, encrypted.
+TEST(Px4Flight, WithSecurityOnGustPx4HandshakesIntoOffboardAndThePeerFliesTheSetpoints) {
+  const std::string keys = gust::testing::make_keystore("px4_secure_keystore", "--days 2");
+  const std::string logs = std::filesystem::absolute("px4_secure_logs").string();
+  std::filesystem::remove_all(logs);
+  std::vector<std::string> a =
+      args("112", logs, {"sim.args=[--scenario, config/scenarios/wind_corridor.yaml, --json, --duration, 8]"});
+  a.insert(a.end(), {"--security", keys});
+  ChildProcess launch(a, "px4_secure.log");
+  const int rc = launch.wait(kWallLimitS);
+  const std::string out = launch.output();
+  ASSERT_EQ(rc, 0) << tail(out);
+  EXPECT_NE(out.find("--security " + keys), std::string::npos) << "gust_launch passed the keystore on\n" << tail(out);
+  EXPECT_EQ(out.find("SECURITY Error"), std::string::npos) << "a process was refused something\n" << tail(out);
+  EXPECT_NE(out.find("px4: ARMING -> OFFBOARD: PX4 armed in offboard"), std::string::npos) << tail(out);
+  EXPECT_NE(out.find("offboard 1 accepted / 0 refused"), std::string::npos) << tail(out);
+  EXPECT_GT(stop_count(out, R"((\d+) setpoints flown)"), 100) << tail(out);
+  EXPECT_GT(stop_count(out, R"(odometry (\d+) in)"), 50) << tail(out);
 }
 
 }  // namespace

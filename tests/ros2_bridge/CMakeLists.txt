@@ -1,6 +1,15 @@
 # ROS 2 on the wire (issue 17): ros2/gust_msgs, gust_ros2_bridge, and a peer of another DDS
 # vendor (Cyclone DDS). DDS domain ids 120-129 (tests/README.md).
 
+# The bridge's algorithms (no DDS), then everything that needs the DDS types.
+add_executable(gust_ros2_bridge_lib_tests ros2_bridge_lib_test.cpp)
+target_link_libraries(gust_ros2_bridge_lib_tests PRIVATE gust_ros2_bridge_lib GTest::gtest_main gust_warnings)
+target_compile_definitions(gust_ros2_bridge_lib_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(gust_ros2_bridge_lib_tests)
+if(NOT TARGET gust_msgs)
+  return()
+endif()
+
 # ros2/gust_msgs is generated from idl/ and checked in: it must be up to date.
 find_package(Python3 COMPONENTS Interpreter)
 if(NOT Python3_Interpreter_FOUND)
@@ -28,11 +37,6 @@ target_link_libraries(gust_ros2_msgs_tests PRIVATE gust_msgs gust_ros2_wire_type
   gust_warnings)
 gtest_discover_tests(gust_ros2_msgs_tests)
 
-# The bridge's algorithms, then its component on a LockstepBus.
-add_executable(gust_ros2_bridge_lib_tests ros2_bridge_lib_test.cpp)
-target_link_libraries(gust_ros2_bridge_lib_tests PRIVATE gust_ros2_bridge_lib GTest::gtest_main gust_warnings)
-target_compile_definitions(gust_ros2_bridge_lib_tests PRIVATE GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-gtest_discover_tests(gust_ros2_bridge_lib_tests)
 
 add_executable(gust_ros2_bridge_component_tests ros2_bridge_component_test.cpp)
 target_link_libraries(gust_ros2_bridge_component_tests PRIVATE gust_ros2_bridge_component GTest::gtest_main

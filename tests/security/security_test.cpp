@@ -218,8 +218,8 @@ TEST_F(Security, AMissingOrForeignKeyAndAnUnknownIdentityStopTheAppAtStart) {
 
 TEST(SecurityScript, WritesOnePermissionsFilePerIdentityWithLeastPrivilege) {
   const std::string keys = make_keystore("security_script_keystore", "--days 30");
-  for (const char* id : {"mapping", "force_estimator", "frontend", "corridor", "nmpc", "sim", "mission", "record",
-                         "replay", "viz"})
+  for (const char* id : {"mapping", "force_estimator", "frontend", "corridor", "nmpc", "px4", "ros2_bridge", "sim",
+                         "mission", "record", "replay", "viz"})
     for (const char* f : {"cert.pem", "key.pem", "permissions.xml", "permissions.p7s"})
       EXPECT_TRUE(std::filesystem::is_regular_file(keys + "/" + id + "/" + f)) << id << "/" << f;
   const auto publishes = [&](const std::string& id) {
@@ -227,10 +227,18 @@ TEST(SecurityScript, WritesOnePermissionsFilePerIdentityWithLeastPrivilege) {
     return x.substr(0, x.find("<subscribe>"));
   };
   EXPECT_NE(publishes("nmpc").find("<topic>*/trajectory_setpoint</topic>"), std::string::npos);
-  for (const char* id : {"mapping", "force_estimator", "frontend", "corridor", "sim", "mission", "record", "viz"})
+  EXPECT_NE(publishes("nmpc").find("<topic>rt/*/trajectory_setpoint</topic>"), std::string::npos) << "--wire ros2";
+  for (const char* id : {"mapping", "force_estimator", "frontend", "corridor", "px4", "ros2_bridge", "sim", "mission",
+                         "record", "viz"})
     EXPECT_EQ(publishes(id).find("trajectory_setpoint"), std::string::npos) << id;
+  // Only gust_px4 commands PX4 (rt/fmu/in/*: trajectory_setpoint, vehicle_command ...).
+  EXPECT_NE(publishes("px4").find("<topic>rt/fmu/in/*</topic>"), std::string::npos);
+  for (const char* id : {"mapping", "force_estimator", "frontend", "corridor", "nmpc", "ros2_bridge", "mission",
+                         "record", "viz"})
+    EXPECT_EQ(publishes(id).find("fmu/in"), std::string::npos) << id;
   EXPECT_NE(publishes("mission").find("<topic>*/goal</topic>"), std::string::npos);
-  for (const char* id : {"mapping", "force_estimator", "frontend", "corridor", "nmpc", "sim", "record", "viz"})
+  EXPECT_NE(publishes("ros2_bridge").find("<topic>*/goal</topic>"), std::string::npos) << "rviz2's goal tool";
+  for (const char* id : {"mapping", "force_estimator", "frontend", "corridor", "nmpc", "px4", "sim", "record", "viz"})
     EXPECT_EQ(publishes(id).find("goal"), std::string::npos) << id;
   EXPECT_EQ(publishes("record").find("<publish>"), std::string::npos) << "the recorder only subscribes";
   EXPECT_NE(read(keys + "/governance.xml").find("<allow_unauthenticated_participants>false"), std::string::npos);
