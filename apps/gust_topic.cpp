@@ -19,6 +19,7 @@
 #include "gust/core/config.hpp"
 #include "gust/core/log.hpp"
 #include "gust/msgs/messages.hpp"
+#include "gust/msgs/px4_messages.hpp"
 
 namespace {
 
@@ -53,6 +54,10 @@ const MessageType* resolve_type(DdsBus& bus, const std::string& topic, double wa
   while (std::chrono::steady_clock::now() < deadline) {
     bus.spin_once(100 * gust::kNsPerMs);
     for (const auto& d : bus.discovered_topics()) {
+      // PX4's uXRCE-DDS topics (/rt/fmu/out/vehicle_odometry ...): the px4_msgs types of
+      // idl/px4.idl, matched by their DDS type name.
+      if (d.name == full)
+        if (const MessageType* px4 = gust::msgs::find_px4_message_type(d.type)) return px4;
       const auto gust_name = gust::gust_name_from_wire(d.name, d.type);
       if (!gust_name || gust_name->topic != full || gust_name->naming != bus.options().wire) continue;
       if (const MessageType* t = gust::msgs::find_message_type(gust_name->type)) return t;
@@ -191,7 +196,7 @@ int main(int argc, char** argv) {
   list->add_option("--duration", a.duration_s, "seconds of discovery before printing")->capture_default_str();
 
   auto* echo = cli.add_subcommand("echo", "print samples as YAML documents");
-  echo->add_option("topic", a.topic, "topic, e.g. imu (namespaced) or /uav2/imu")->required();
+  echo->add_option("topic", a.topic, "topic, e.g. imu (namespaced), /uav2/imu or PX4's /rt/fmu/out/vehicle_odometry")->required();
   echo->add_option("--count", a.count, "exit after N samples (0 = run until Ctrl-C)");
   echo->add_option("--timeout", a.timeout_s, "fail after S seconds without finishing (0 = none)");
   echo->add_option("--max-items", a.max_items, "elide sequences longer than this (-1 = print all)")

@@ -34,7 +34,8 @@ if(GUST_HAVE_PX4_FLIGHT)
   add_executable(gust_px4_flight_tests px4_flight_test.cpp)
   target_link_libraries(gust_px4_flight_tests PRIVATE GTest::gtest_main gust_warnings)
   target_compile_definitions(gust_px4_flight_tests PRIVATE GUST_LAUNCH="$<TARGET_FILE:gust_launch>"
-    GUST_PX4_PEER="$<TARGET_FILE:gust_px4_peer>" GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    GUST_PX4_PEER="$<TARGET_FILE:gust_px4_peer>" GUST_TOPIC="$<TARGET_FILE:gust_topic>"
+    GUST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(gust_px4_flight_tests ${GUST_PX4_FLIGHT_APPS} gust_px4_peer)
   gtest_discover_tests(gust_px4_flight_tests PROPERTIES TIMEOUT 240 RESOURCE_LOCK gust_realtime_flight)
 endif()

@@ -134,4 +134,26 @@ TEST(Px4Flight, WithSecurityOnGustPx4HandshakesIntoOffboardAndThePeerFliesTheSet
   EXPECT_GT(stop_count(out, R"(odometry (\d+) in)"), 50) << tail(out);
 }
 
+// gust_topic echo on PX4's own topics (the px4_msgs types, found by their DDS type name):
+// the PX4 link is inspected with the same tool as Gust's topics. Domain 113.
+TEST(Px4Flight, GustTopicEchoesPx4sTopics) {
+  ChildProcess peer({GUST_PX4_PEER, "--scenario", GUST_SOURCE_DIR "/config/scenarios/hover.yaml", "--domain", "113",
+                     "--duration", "12", "--log-level", "warn"},
+                    "px4_echo_peer.log");
+  ChildProcess echo({GUST_TOPIC, "--domain", "113", "echo", "/rt/fmu/out/vehicle_odometry", "--count", "1",
+                     "--timeout", "10", "--wait", "8"},
+                    "px4_echo.log");
+  ASSERT_EQ(echo.wait(30.0), 0) << echo.output();
+  const std::string out = echo.output();
+  EXPECT_NE(out.find("pose_frame: 1"), std::string::npos) << "NED, as PX4 sends it\n" << out;
+  EXPECT_NE(out.find("timestamp_sample: "), std::string::npos) << out;
+  EXPECT_NE(out.find("q: ["), std::string::npos) << out;
+  // A PX4 topic nobody publishes is an error that names it.
+  ChildProcess none({GUST_TOPIC, "--domain", "113", "echo", "/rt/fmu/out/no_such_topic", "--count", "1", "--wait",
+                     "1"},
+                    "px4_echo_none.log");
+  EXPECT_NE(none.wait(30.0), 0);
+  EXPECT_NE(none.output().find("unknown topic 'rt/fmu/out/no_such_topic'"), std::string::npos) << none.output();
+}
+
 }  // namespace
