@@ -192,7 +192,7 @@ int main(int argc, char** argv) {
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::vector<double> rti_ms, cycle_ms, frs_ms, qp_ms, conv_ms, qp_it, viol, sqp_it, conv_qp_it;
   std::vector<double> call_cpu_ms, conv_cpu_ms;
-  int dumped = 0, rti_unusable = 0, converged = 0, conv_calls = 0;
+  int dumped = 0, rti_unusable = 0, converged = 0, conv_calls = 0, short_steps = 0, merit_failures = 0;
   double worst_violation = 0;
 
   for (int sc = 0; sc < scenarios; ++sc) {
@@ -271,6 +271,8 @@ int main(int argc, char** argv) {
       conv_qp_it.push_back(sc_full.qp_iterations);
       ++conv_calls;
       if (sc_full.termination == NmpcTermination::kConverged) ++converged;
+      short_steps += sc_full.short_steps;
+      merit_failures += sc_full.merit_failures;
       if (verbose)
         std::fprintf(stderr,
                      "sc %d cyc %d rti qp_it %d %.3f ms | conv %s sqp_it %d qp_it %d kkt %.2e "
@@ -307,14 +309,15 @@ int main(int argc, char** argv) {
       "\"cycle_ms_p99\": %.4f, \"frs_ms_median\": %.4f, \"qp_ms_median\": %.4f, "
       "\"qp_iterations_median\": %.1f, \"sqp_converged_ms_median\": %.4f, "
       "\"sqp_converged_iterations_median\": %.1f, \"sqp_converged_qp_iterations_median\": %.1f, "
-      "\"sqp_converged_fraction\": %.3f, \"rti_call_cpu_ms_median\": %.4f, "
+      "\"sqp_converged_fraction\": %.3f, \"sqp_short_steps\": %d, \"sqp_merit_failures\": %d, "
+      "\"rti_call_cpu_ms_median\": %.4f, "
       "\"sqp_converged_cpu_ms_median\": %.4f, \"max_violation_m\": %.4f, \"rti_unusable\": %d, "
       "\"samples\": %zu, \"halfspaces_per_stage\": 16, \"horizon\": %d%s}\n",
       percentile(rti_ms, 0.5), percentile(rti_ms, 0.99), percentile(cycle_ms, 0.5),
       percentile(cycle_ms, 0.99), percentile(frs_ms, 0.5), percentile(qp_ms, 0.5),
       percentile(qp_it, 0.5), percentile(conv_ms, 0.5), percentile(sqp_it, 0.5),
       percentile(conv_qp_it, 0.5),
-      conv_calls ? static_cast<double>(converged) / conv_calls : 0.0,
+      conv_calls ? static_cast<double>(converged) / conv_calls : 0.0, short_steps, merit_failures,
       percentile(call_cpu_ms, 0.5), percentile(conv_cpu_ms, 0.5), worst_violation,
       rti_unusable, rti_ms.size(), kN, recorded_json.c_str());
   return 0;

@@ -424,6 +424,49 @@ TEST(NmpcSolver, ConvergedSqpReachesKktTolerance) {
   EXPECT_LT((x - pred.x[kN]).norm(), 1e-7);
 }
 
+// Far from the solution (a reference 1.5 m off, a side force, a tight corridor face) and
+// to a tight tolerance: the merit line search keeps the SQP from overshooting, and a
+// residual that stops falling tightens the QPs (it was the QP's own accuracy: the full
+// steps had stalled at 1.3e-7 with sqp_tolerance 1e-7 on 1.7 % of gust_bench_nmpc).
+TEST(NmpcSolver, ConvergedSqpReachesATightToleranceFromFarAway) {
+  NmpcConfig config;
+  config.sqp_tolerance = 1e-9;
+  NmpcSolver solver(config);
+  NmpcProblem p;
+  p.x0.segment<3>(kPos) << 0, 0, 1;
+  p.x0.segment<3>(kVel) << 1.5, -1.0, 0.3;
+  p.x0[kRoll] = 0.3;
+  p.nominal_force << 1.0, 2.0, 0;
+  for (int k = 0; k <= kN; ++k) {
+    p.reference[k].position << 0.1 * k, 1.5 + 0.03 * k, 1.4;
+    p.reference[k].velocity << 2.0, 0.6, 0;
+    p.reference[k].yaw = 0.8;
+    p.corridor[k] = box(Eigen::Vector3d(1, 0.6, 1), Eigen::Vector3d(2.5, 0.9, 0.6));
+  }
+  NmpcPrediction pred;
+  const NmpcSummary s = solver.solve_converged(p, &pred);
+  std::printf("SQP: %d iterations, %d short steps, %d merit failures, kkt %.2e\n", s.sqp_iterations, s.short_steps,
+              s.merit_failures, s.kkt_residual);
+  EXPECT_EQ(s.termination, NmpcTermination::kConverged) << s.message << ", kkt " << s.kkt_residual;
+  EXPECT_LE(s.kkt_residual, 1e-9);
+  EXPECT_LT(s.defect, 1e-8);
+  EXPECT_EQ(s.merit_failures, 0);
+  // The merit: the objective on a rollout (no gaps), plus nu per unit of gap otherwise.
+  std::array<State, kN + 1> x = pred.x;
+  std::array<Input, kN + 1> u;
+  std::array<Input, kN> u_obj;
+  for (int k = 0; k < kN; ++k) u[k] = u_obj[k] = pred.u[k];
+  u[kN] = u[kN - 1];
+  const double j = solver.objective(p, x, u_obj);
+  EXPECT_NEAR(solver.merit(p, x, u, 100.0), j, 1e-6 * std::abs(j));
+  x[5][kPos] += 0.01;  // a 1 cm gap before stage 5 and a changed one after it
+  const double gaps = (rk4_step(config.model, x[4], u[4], p.nominal_force) - x[5]).lpNorm<1>() +
+                      (rk4_step(config.model, x[5], u[5], p.nominal_force) - x[6]).lpNorm<1>();
+  EXPECT_NEAR(solver.merit(p, x, u, 100.0) - solver.objective(p, x, u_obj), 100.0 * gaps, 1e-6);
+  EXPECT_GT(gaps, 0.01);
+
+}
+
 TEST(NmpcSolver, NonFiniteInputIsRejected) {
   NmpcSolver solver{NmpcConfig{}};
   NmpcProblem p;

@@ -316,6 +316,17 @@ void NmpcSolver::apply_step(double alpha) {
   w.u[kN] = w.u[kN - 1];
 }
 
+double NmpcSolver::merit(const NmpcProblem& p, const std::array<State, kN + 1>& x,
+                         const std::array<Input, kN + 1>& u, double nu) const {
+  std::array<Input, kN> uk;
+  double gaps = 0;
+  for (int k = 0; k < kN; ++k) {
+    uk[k] = u[k];
+    gaps += (rk4_step(config_.model, x[k], u[k], p.nominal_force) - x[k + 1]).lpNorm<1>();
+  }
+  return objective(p, x, uk) + nu * gaps;
+}
+
 double NmpcSolver::objective(const NmpcProblem& p, const std::array<State, kN + 1>& x,
                              const std::array<Input, kN>& u) const {
   const Work& w = *w_;
@@ -405,6 +416,8 @@ void as_dual_point(const NmpcQpSolution& sol, NmpcQpSolution* dual) {
 }  // namespace
 
 namespace {
+constexpr int kMeritHalvings = 6;  // the shortest step tried is 1/64
+constexpr double kNegligibleStep = 1e-10;  // inf-norm of an SQP step that changes nothing
 Eigen::Vector3d disturbance_bound(const NmpcProblem& p, double configured) {
   return p.disturbance_bound.minCoeff() < 0 ? Eigen::Vector3d::Constant(configured) : p.disturbance_bound;
 }
@@ -481,7 +494,7 @@ NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* pr
   // complementarity, the NLP check takes the worst row). On gust_bench_nmpc this
   // converges more often, with fewer QP iterations, than every QP at 1e-8.
   QpOptions qo = config_.qp;
-  const double qtol_min = std::max(1e-11, 0.01 * config_.sqp_tolerance);
+  double qtol_min = std::max(1e-11, 0.01 * config_.sqp_tolerance);
   const double qtol_max = std::max(qtol_min, config_.qp.tol_stationarity);
   qo.max_iterations = std::max(qo.max_iterations, 60);
   double kkt = kInf;
@@ -505,12 +518,48 @@ NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* pr
       s.message = "QP not solved";
       break;
     }
-    apply_step(1.0);
+    // Backtracking on the l1 merit (Gauss-Newton steps on the nonlinear dynamics can
+    // overshoot and cycle: 1.7 % of gust_bench_nmpc's problems stalled with full steps).
+    // nu above the largest dynamics multiplier makes the merit exact; a step that lowers
+    // it is taken; when none of kMeritHalvings does, the full step (the plain SQP).
+    double nu = 1.0;
+    for (int k = 1; k <= kN; ++k) nu = std::max(nu, 2.0 * w_->sol.pi[k].head<kNx>().lpNorm<Eigen::Infinity>());
+    const std::array<State, kN + 1> x_old = w_->x;
+    const std::array<Input, kN + 1> u_old = w_->u;
+    double step = 0;
+    for (int k = 0; k <= kN; ++k)
+      step = std::max({step, w_->sol.x[k].head<kNx>().lpNorm<Eigen::Infinity>(), w_->sol.u[k].lpNorm<Eigen::Infinity>()});
+    const double phi0 = merit(p, x_old, u_old, nu);
+    double alpha = 1.0;
+    bool lowered = step < kNegligibleStep;  // at the solution to round-off: no search
+    for (int ls = 0; !lowered && ls <= kMeritHalvings; ++ls, alpha *= 0.5) {
+      w_->x = x_old;
+      w_->u = u_old;
+      apply_step(alpha);
+      // Not above phi0 beyond its round-off: near the solution the merit's changes are.
+      if (merit(p, w_->x, w_->u, nu) <= phi0 + 1e-10 * std::max(1.0, std::abs(phi0))) {
+        lowered = true;
+        break;
+      }
+    }
+    if (step < kNegligibleStep) {
+      apply_step(1.0);
+    } else if (!lowered) {
+      ++s.merit_failures;
+      w_->x = x_old;
+      w_->u = u_old;
+      apply_step(1.0);
+    } else if (alpha < 1.0) {
+      ++s.short_steps;
+    }
     s.sqp_iterations = it + 1;
     linearize(p);
     build_qp(p, w_->check);
     as_dual_point(w_->sol, &w_->dual);
     s.kkt_residual = NmpcQpSolver::kkt_residual(*w_->check, w_->dual).max();
+    // A residual that no longer falls is the QP's own accuracy (it stops on the mean
+    // complementarity, the check takes the worst row): solve the next QPs tighter.
+    if (s.kkt_residual > 0.5 * kkt) qtol_min = std::max(1e-13, 0.01 * qtol_min);
     kkt = s.kkt_residual;
     if (s.kkt_residual <= config_.sqp_tolerance) {
       s.termination = NmpcTermination::kConverged;

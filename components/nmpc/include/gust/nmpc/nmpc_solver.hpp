@@ -96,6 +96,9 @@ struct NmpcSummary {
   int sqp_max_iterations = 0;
   int qp_iterations = 0;       // all QPs of this call
   int qp_iterations_last = 0;  // the last QP
+  // Converged mode: SQP steps shortened by the merit line search (NmpcSolver::solve_converged),
+  // and those where no tried step lowered the merit (the full step was then taken).
+  int short_steps = 0, merit_failures = 0;
   QpTermination qp_termination = QpTermination::kMaxIterations;
   double kkt_residual = 0;   // NLP KKT inf-norm at the returned point (QP multipliers)
   double defect = 0;         // inf-norm of the multiple-shooting gaps at the returned point
@@ -142,6 +145,10 @@ class NmpcSolver {
   // The roll / pitch references of the last call's attitude cost (rad).
   const std::array<Eigen::Vector2d, kN + 1>& attitude_reference() const;
   const SafeEllipsoids& ellipsoids() const;
+  // The l1 merit of the converged SQP at the iterate: objective() (its soft constraints
+  // are exact l1 penalties already) + nu * sum_k |f(x_k, u_k) - x_{k+1}|_1.
+  double merit(const NmpcProblem& p, const std::array<State, kN + 1>& x, const std::array<Input, kN + 1>& u,
+               double nu) const;
   // NLP objective (incl. L1 penalties at the implied slacks) of a trajectory for
   // `problem` with the frozen tightening of the last call.
   double objective(const NmpcProblem& problem, const std::array<State, kN + 1>& x,
