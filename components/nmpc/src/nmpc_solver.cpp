@@ -518,10 +518,12 @@ NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* pr
       s.message = "QP not solved";
       break;
     }
-    // Backtracking on the l1 merit (Gauss-Newton steps on the nonlinear dynamics can
-    // overshoot and cycle: 1.7 % of gust_bench_nmpc's problems stalled with full steps).
-    // nu above the largest dynamics multiplier makes the merit exact; a step that lowers
-    // it is taken; when none of kMeritHalvings does, the full step (the plain SQP).
+    // Backtracking on the l1 merit: a full Gauss-Newton step on the nonlinear dynamics can
+    // overshoot (gust_bench_nmpc: 156 of ~4000 steps were shortened). nu above the largest
+    // dynamics multiplier makes the merit exact; the first halving that does not raise
+    // it is taken; when none of kMeritHalvings does, the full step (the plain SQP). Of the
+    // bench's 1.7 % unconverged problems before, most were the QP accuracy floor below;
+    // the rest (cold starts, linear Gauss-Newton convergence) are not solved by this.
     double nu = 1.0;
     for (int k = 1; k <= kN; ++k) nu = std::max(nu, 2.0 * w_->sol.pi[k].head<kNx>().lpNorm<Eigen::Infinity>());
     const std::array<State, kN + 1> x_old = w_->x;
@@ -536,7 +538,7 @@ NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* pr
       w_->x = x_old;
       w_->u = u_old;
       apply_step(alpha);
-      // Not above phi0 beyond its round-off: near the solution the merit's changes are.
+      // Not above phi0 beyond round-off (near the solution its changes are round-off).
       if (merit(p, w_->x, w_->u, nu) <= phi0 + 1e-10 * std::max(1.0, std::abs(phi0))) {
         lowered = true;
         break;
