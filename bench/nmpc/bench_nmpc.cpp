@@ -9,6 +9,8 @@
 //                   [--verbose]   (per-cycle iterations and times on stderr)
 //                   [--qp-initial-mu X] [--qp-initial-slack X] [--qp-soft-fraction X]
 //                   (QpOptions of the interior point's starting point, for tuning)
+//                   [--recorded-grid]  (the recorded QPs solved again for a grid of those
+//                   three, one stderr line per point)
 //
 // --dump DIR writes the first M (default 50) RTI QPs to DIR/qp_<scenario>_<cycle>.txt
 // in the format of gust/nmpc/ocp_qp_io.hpp, each with its solution (the QP that was
@@ -149,7 +151,7 @@ int main(int argc, char** argv) {
   int scenarios = 10, cycles = 100, dump_max = 50;
   unsigned seed = 1;
   std::string dump_dir, recorded_dump;
-  bool verbose = false, recorded = true;
+  bool verbose = false, recorded = true, recorded_grid = false;
   double qp_initial_mu = -1, qp_initial_slack = -1, qp_soft_fraction = -1;  // < 0: default
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -168,6 +170,7 @@ int main(int argc, char** argv) {
     else if (a == "--verbose") verbose = true;
     else if (a == "--no-recorded") recorded = false;
     else if (a == "--recorded-dump") recorded_dump = next();
+    else if (a == "--recorded-grid") recorded_grid = true;
     else if (a == "--qp-initial-mu") qp_initial_mu = std::stod(next());
     else if (a == "--qp-initial-slack") qp_initial_slack = std::stod(next());
     else if (a == "--qp-soft-fraction") qp_soft_fraction = std::stod(next());
@@ -175,7 +178,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "usage: gust_bench_nmpc [--scenarios S] [--cycles C] [--seed X] "
                            "[--dump DIR] [--dump-max M] [--verbose] [--qp-initial-mu X]\n"
                            "       [--qp-initial-slack X] [--qp-soft-fraction X] [--no-recorded]\n"
-                           "       [--recorded-dump DIR]\n");
+                           "       [--recorded-dump DIR] [--recorded-grid]\n");
       return 2;
     }
   }
@@ -291,6 +294,27 @@ int main(int argc, char** argv) {
   if (recorded) {
     record_flights(recorded_dump, &rec);
     solve_recorded(config.qp, &rec);
+  }
+  if (recorded && recorded_grid) {
+    // The interior point's starting point on the recorded QPs (QpOptions initial_mu,
+    // initial_slack, soft_multiplier_fraction), one stderr line per point: iterations are
+    // exact, the times are the machine's.
+    for (const double mu : {0.01, 0.1, 1.0, 10.0})
+      for (const double slack : {0.01, 0.1, 1.0})
+        for (const double fraction : {0.01, 0.1, 0.5}) {
+          QpOptions o = config.qp;
+          o.initial_mu = mu;
+          o.initial_slack = slack;
+          o.soft_multiplier_fraction = fraction;
+          RecordedQps g;
+          for (const auto& qp : rec.qps) g.qps.push_back(std::make_unique<NmpcQp>(*qp));
+          solve_recorded(o, &g);
+          std::fprintf(stderr,
+                       "grid initial_mu %.2f initial_slack %.2f soft_fraction %.2f: iterations median %.1f p90 %.1f, "
+                       "%.4f ms median, converged %.4f\n",
+                       mu, slack, fraction, percentile(g.qp_iterations, 0.5), percentile(g.qp_iterations, 0.9),
+                       percentile(g.qp_ms, 0.5), static_cast<double>(g.converged) / static_cast<double>(g.qps.size()));
+        }
   }
   std::string recorded_json;
   if (recorded) {
