@@ -350,7 +350,7 @@ TEST(NmpcComponent, StaysInsideTheCorridorInAWindZoneWithTheNominalForce) {
 
 TEST(NmpcComponent, DropsAndCountsBadInputsAndNeverPublishesNonFiniteSetpoints) {
   LockstepBus bus;
-  NmpcComponent nmpc(bus, NmpcComponentConfig{});
+  NmpcComponent nmpc(bus, untimed(NmpcComponentConfig{}));
   Recorder<msg::TrajectorySetpoint> setpoints(bus, "trajectory_setpoint");
   Recorder<msg::NmpcStatus> statuses(bus, "nmpc_status");
   auto odom_pub = bus.advertise<msg::Odometry>("odometry");
@@ -428,7 +428,7 @@ TEST(NmpcComponent, DropsAndCountsBadInputsAndNeverPublishesNonFiniteSetpoints) 
 
 TEST(NmpcComponent, LostOdometryIsReportedAndTheSetpointHoldsTheLastPrediction) {
   LockstepBus bus;
-  NmpcComponent nmpc(bus, NmpcComponentConfig{});
+  NmpcComponent nmpc(bus, untimed(NmpcComponentConfig{}));
   Recorder<msg::TrajectorySetpoint> setpoints(bus, "trajectory_setpoint");
   Recorder<msg::NmpcStatus> statuses(bus, "nmpc_status");
   auto odom_pub = bus.advertise<msg::Odometry>("odometry");

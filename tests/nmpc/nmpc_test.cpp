@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "gust/core/config.hpp"
 #include "gust/core/math.hpp"
@@ -392,10 +393,18 @@ TEST(NmpcSolver, TheLastQpIsTheOneSolvedWithItsSolution) {
     p.corridor[k] = box(Eigen::Vector3d(1, 0, 1), Eigen::Vector3d(3, 0.5, 0.5));
   }
   NmpcPrediction pred;
+  auto previous = std::make_unique<NmpcQpSolution>();
   for (int cyc = 0; cyc < 3; ++cyc) {
     ASSERT_EQ(solver.solve_rti(p, &pred).termination, NmpcTermination::kRtiStep);
     const double residual = NmpcQpSolver::kkt_residual(solver.last_qp(), solver.last_qp_solution()).max();
-    EXPECT_LT(residual, 1e-4) << "cycle " << cyc;
+    // At the RTI tolerance (1e-6 on the mean complementarity) the worst row is ~1e-4; the
+    // previous cycle's solution (the old dump's pairing) is off by far more.
+    EXPECT_LT(residual, 1e-3) << "cycle " << cyc;
+    if (cyc > 0) {
+      const double stale = NmpcQpSolver::kkt_residual(solver.last_qp(), *previous).max();
+      EXPECT_GT(stale, 1e-2) << "cycle " << cyc;
+    }
+    *previous = solver.last_qp_solution();
     p.x0 = pred.x[1];
   }
 }
