@@ -84,13 +84,13 @@ NmpcConfig::NmpcConfig() {
   qp.max_iterations = 40;
   qp.tol_stationarity = qp.tol_equality = qp.tol_complementarity = 1e-6;  // RTI QP
   // Interior-point start scaled to this QP (steps in m, L1 weights ~2000, the corridor
-  // multipliers mostly zero at the solution): margins >= 0.01 and soft multipliers at 1 %
-  // of their weight. From gust_bench_nmpc --recorded-grid (mu 0.01-10 x slack 0.01-1 x
-  // fraction 0.01-0.5 on 385 QPs recorded in closed-loop flights): median 5 iterations,
-  // p90 9, against 6 / 10 for the earlier 0.1 / 0.1 (tuned on the synthetic problems,
-  // where 0.01 / 0.01 also does better: 4 against 5).
-  qp.initial_slack = 0.01;
-  qp.soft_multiplier_fraction = 0.01;
+  // multipliers mostly zero): margins >= 0.1 and soft multipliers at 10% of their weight
+  // take 5 instead of 8 iterations (median) on gust_bench_nmpc. On the QPs recorded in
+  // closed-loop flights (gust_bench_nmpc --recorded-grid) 0.01 / 0.01 takes 5 instead of
+  // 6 (p90 9 instead of 10), but Table II's worst clearance at (0, 2.5, 0) fell from 0.17
+  // to 0.08 m with it (one seed of 20; success 1.00 everywhere): not the default.
+  qp.initial_slack = 0.1;
+  qp.soft_multiplier_fraction = 0.1;
 }
 
 std::optional<ConfigIssue> NmpcConfig::validate() const {
