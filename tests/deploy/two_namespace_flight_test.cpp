@@ -199,6 +199,7 @@ void fly_on_two_hosts(int domain, const std::string& keystore, const std::string
   // Mid-flight, every running service's compose healthcheck in its namespace.
   std::this_thread::sleep_for(std::chrono::seconds(5));
   std::vector<std::pair<std::string, std::unique_ptr<ChildProcess>>> checks;
+  std::map<std::string, std::vector<std::string>> check_argv;
   for (const auto& p : running) {
     const ComposeService& s = service(p.name);
     ASSERT_GE(s.healthcheck.size(), 2u) << p.name;
@@ -208,11 +209,27 @@ void fly_on_two_hosts(int domain, const std::string& keystore, const std::string
     } else {
       argv = host_argv(s, std::vector<std::string>(s.healthcheck.begin() + 1, s.healthcheck.end()));
     }
-    checks.emplace_back(p.name,
-                        std::make_unique<ChildProcess>(net.in(p.ns, argv), work + "/health_" + p.name + ".log"));
+    check_argv[p.name] = net.in(p.ns, argv);
+    checks.emplace_back(p.name, std::make_unique<ChildProcess>(check_argv[p.name], work + "/health_" + p.name + ".log"));
   }
   std::map<std::string, int> health;
   for (auto& [name, check] : checks) health[name] = check->wait(30.0);
+  // As docker runs them: a failed check is run again, and a service is unhealthy only
+  // after `retries` (3, docker/compose.yaml) failures in a row. With DDS-Security a fresh
+  // participant's crypto-token exchange with one peer sometimes never completes in Fast
+  // DDS 2.9 ("Cannot find remote writer ...|ff.0.3.c2" on every resend), and the next
+  // participant is not affected.
+  std::map<std::string, int> retried;
+  for (auto& [name, check] : checks)
+    for (int attempt = 2; attempt <= 3 && health[name] != 0; ++attempt) {
+      ++retried[name];
+      check = std::make_unique<ChildProcess>(check_argv[name],
+                                             work + "/health_" + name + "_" + std::to_string(attempt) + ".log");
+      health[name] = check->wait(30.0);
+    }
+  for (const auto& [name, n] : retried)
+    std::cout << "healthcheck of " << name << (health[name] == 0 ? " passed after " : " still failed after ") << n
+              << (n == 1 ? " retry\n" : " retries\n");
 
   const int sim_rc = sim->wait(120.0);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -292,8 +309,11 @@ TEST(TwoNamespaceFlight, ThroughADiscoveryServerWithoutMulticastReachTheGoal) {
 // Disabled (issue 18): flaky. Since the governance protects submessages only (the Fast
 // DDS 2.9 abort is gone) it passed 2 of 5 runs on the loaded 2-core machine. In the
 // failing runs the sim's data never reached the processes (the force estimator got no imu,
-// the sim timed out at rest) or a healthcheck failed, with no security error logged. The
-// same processes started by hand in two namespaces like these flew both times tried.
+// the sim timed out at rest) or a healthcheck failed. On 2026-12-18 (quiet machine) the
+// flight reached the goal 8 times of 8; what failed was a healthcheck's gust_topic: its
+// crypto-token exchange with one component never completed ("SECURITY Error Cannot find
+// remote writer ...|ff.0.3.c2", every resend, for 25 s), 3 times in a row against the
+// force estimator in one run, so retrying as docker does passed 1 run of 2.
 TEST(TwoNamespaceFlight, DISABLED_WithSecurityTheFlightReachesTheGoalAndTheVethCarriesNoPlaintext) {
   const std::string keystore = gust::testing::make_keystore("deploy_secure_keystore");
   Plaintext seen;
