@@ -310,10 +310,11 @@ TEST(TwoNamespaceFlight, ThroughADiscoveryServerWithoutMulticastReachTheGoal) {
 // DDS 2.9 abort is gone) it passed 2 of 5 runs on the loaded 2-core machine. In the
 // failing runs the sim's data never reached the processes (the force estimator got no imu,
 // the sim timed out at rest) or a healthcheck failed. On 2026-12-18 (quiet machine) the
-// flight reached the goal 8 times of 8; what failed was a healthcheck's gust_topic: its
-// crypto-token exchange with one component never completed ("SECURITY Error Cannot find
-// remote writer ...|ff.0.3.c2", every resend, for 25 s), 3 times in a row against the
-// force estimator in one run, so retrying as docker does passed 1 run of 2.
+// flight reached the goal 7 times of 8 (once the vehicle sat at rest for 60 s); the other
+// failures were a healthcheck's gust_topic whose crypto-token exchange with one component
+// never completed ("SECURITY Error Cannot find remote writer ...|ff.0.3.c2", every
+// resend, for 25 s), 3 times in a row against the force estimator in one run; retrying
+// as docker does passed 1 run of 2.
 TEST(TwoNamespaceFlight, DISABLED_WithSecurityTheFlightReachesTheGoalAndTheVethCarriesNoPlaintext) {
   const std::string keystore = gust::testing::make_keystore("deploy_secure_keystore");
   Plaintext seen;
