@@ -84,9 +84,16 @@ double percentile(std::vector<double> v, double q) {
 struct RecordedQps {
   std::vector<std::unique_ptr<NmpcQp>> qps;
   std::vector<double> rti_ms;  // every cycle's solve_rti CPU time, from the flights
-  std::vector<double> qp_ms, qp_iterations;
-  int converged = 0;
   int flights = 0, failed_flights = 0;
+};
+
+// The recorded QPs solved again alone, each once.
+struct QpStats {
+  std::vector<double> ms, iterations;
+  int converged = 0;
+  double converged_fraction() const {
+    return ms.empty() ? 0.0 : static_cast<double>(converged) / static_cast<double>(ms.size());
+  }
 };
 
 #ifdef GUST_HAVE_CLOSED_LOOP
@@ -133,16 +140,18 @@ void record_flights(const std::string&, RecordedQps*) {
 }
 #endif
 
-void solve_recorded(const QpOptions& options, RecordedQps* rec) {
+QpStats solve_recorded(const QpOptions& options, const std::vector<std::unique_ptr<NmpcQp>>& qps) {
   NmpcQpSolver solver(options);
   auto sol = std::make_unique<NmpcQpSolution>();
-  for (const auto& qp : rec->qps) {
+  QpStats out;
+  for (const auto& qp : qps) {
     const double c0 = thread_cpu_ms();
     const QpSummary s = solver.solve(*qp, sol.get());
-    rec->qp_ms.push_back(thread_cpu_ms() - c0);
-    rec->qp_iterations.push_back(s.iterations);
-    if (s.termination == QpTermination::kConverged) ++rec->converged;
+    out.ms.push_back(thread_cpu_ms() - c0);
+    out.iterations.push_back(s.iterations);
+    if (s.termination == QpTermination::kConverged) ++out.converged;
   }
+  return out;
 }
 
 }  // namespace
@@ -291,9 +300,10 @@ int main(int argc, char** argv) {
     }
   }
   RecordedQps rec;
+  QpStats rec_stats;
   if (recorded) {
     record_flights(recorded_dump, &rec);
-    solve_recorded(config.qp, &rec);
+    rec_stats = solve_recorded(config.qp, rec.qps);
   }
   if (recorded && recorded_grid) {
     // The interior point's starting point on the recorded QPs (QpOptions initial_mu,
@@ -306,14 +316,12 @@ int main(int argc, char** argv) {
           o.initial_mu = mu;
           o.initial_slack = slack;
           o.soft_multiplier_fraction = fraction;
-          RecordedQps g;
-          for (const auto& qp : rec.qps) g.qps.push_back(std::make_unique<NmpcQp>(*qp));
-          solve_recorded(o, &g);
+          const QpStats g = solve_recorded(o, rec.qps);
           std::fprintf(stderr,
                        "grid initial_mu %.2f initial_slack %.2f soft_fraction %.2f: iterations median %.1f p90 %.1f, "
                        "%.4f ms median, converged %.4f\n",
-                       mu, slack, fraction, percentile(g.qp_iterations, 0.5), percentile(g.qp_iterations, 0.9),
-                       percentile(g.qp_ms, 0.5), static_cast<double>(g.converged) / static_cast<double>(g.qps.size()));
+                       mu, slack, fraction, percentile(g.iterations, 0.5), percentile(g.iterations, 0.9),
+                       percentile(g.ms, 0.5), g.converged_fraction());
         }
   }
   std::string recorded_json;
@@ -323,8 +331,8 @@ int main(int argc, char** argv) {
                   ", \"recorded_qp_ms_median\": %.4f, \"recorded_qp_iterations_median\": %.1f, "
                   "\"recorded_rti_ms_p99\": %.4f, \"recorded_converged_fraction\": %.4f, \"recorded_qps\": %zu, "
                   "\"recorded_flights\": %d, \"recorded_failed_flights\": %d",
-                  percentile(rec.qp_ms, 0.5), percentile(rec.qp_iterations, 0.5), percentile(rec.rti_ms, 0.99),
-                  rec.qps.empty() ? 0.0 : static_cast<double>(rec.converged) / static_cast<double>(rec.qps.size()),
+                  percentile(rec_stats.ms, 0.5), percentile(rec_stats.iterations, 0.5), percentile(rec.rti_ms, 0.99),
+                  rec_stats.converged_fraction(),
                   rec.qps.size(), rec.flights, rec.failed_flights);
     recorded_json = buf;
   }

@@ -207,12 +207,12 @@ TEST(ComposeFile, ServicesAreTheLaunchFilesProcesses) {
   for (const auto& p : launch_processes("px4_peer.yaml"))
     if (p.name == "px4") processes.push_back(p);
   std::set<std::string> service_names, process_names;
-  for (const auto& s : services)
-    if (s.name != "ros2_bridge") service_names.insert(s.name);
+  for (const auto& s : services) service_names.insert(s.name);
   for (const auto& p : processes) process_names.insert(p.name);
+  EXPECT_EQ(service_names.size(), services.size()) << "a service name appears twice";
+  service_names.erase("ros2_bridge");
   EXPECT_EQ(service_names, process_names)
       << "docker/compose.yaml and config/launch/demo.yaml (+ px4_peer.yaml's px4) list different processes";
-  EXPECT_EQ(service_names.size() + 1, services.size()) << "a service name appears twice";
   for (const auto& s : services) {
     if (s.name == "px4" || s.name == "ros2_bridge") {
       EXPECT_EQ(s.profiles, std::vector<std::string>{s.name == "px4" ? "px4" : "ros2"}) << s.name;

@@ -472,6 +472,42 @@ NmpcSummary NmpcSolver::solve_rti(const NmpcProblem& p, NmpcPrediction* predicti
   return s;
 }
 
+// The SQP step from the last QP solution, shortened by backtracking on the l1 merit: a
+// full Gauss-Newton step on the nonlinear dynamics can overshoot (gust_bench_nmpc: 156
+// steps shortened over its 1000 problems). nu above the largest dynamics multiplier
+// makes the merit exact; the first halving that does not raise it is taken; when none of
+// kMeritHalvings does, the full step (the plain SQP). Of the bench's 1.7 % unconverged
+// problems before, most were the QP accuracy floor (solve_converged); the rest (cold
+// starts, linear Gauss-Newton convergence) are not solved by this.
+void NmpcSolver::take_merit_step(const NmpcProblem& p, NmpcSummary* s) {
+  Work& w = *w_;
+  double step = 0;
+  for (int k = 0; k <= kN; ++k)
+    step = std::max({step, w.sol.x[k].head<kNx>().lpNorm<Eigen::Infinity>(), w.sol.u[k].lpNorm<Eigen::Infinity>()});
+  if (step < kNegligibleStep) {  // at the solution to round-off: no search
+    apply_step(1.0);
+    return;
+  }
+  double nu = 1.0;
+  for (int k = 1; k <= kN; ++k) nu = std::max(nu, 2.0 * w.sol.pi[k].head<kNx>().lpNorm<Eigen::Infinity>());
+  const std::array<State, kN + 1> x_old = w.x;
+  const std::array<Input, kN + 1> u_old = w.u;
+  const double phi0 = merit(p, x_old, u_old, nu);
+  const double accept = phi0 + 1e-10 * std::max(1.0, std::abs(phi0));  // near the solution changes are round-off
+  double alpha = 1.0;
+  for (int ls = 0; ls <= kMeritHalvings; ++ls, alpha *= 0.5) {
+    apply_step(alpha);
+    if (merit(p, w.x, w.u, nu) <= accept) {
+      if (ls > 0) ++s->short_steps;
+      return;
+    }
+    w.x = x_old;
+    w.u = u_old;
+  }
+  ++s->merit_failures;
+  apply_step(1.0);
+}
+
 NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* prediction) {
   const auto t0 = Clock::now();
   const double cpu0 = thread_cpu_ms();
@@ -518,42 +554,7 @@ NmpcSummary NmpcSolver::solve_converged(const NmpcProblem& p, NmpcPrediction* pr
       s.message = "QP not solved";
       break;
     }
-    // Backtracking on the l1 merit: a full Gauss-Newton step on the nonlinear dynamics can
-    // overshoot (gust_bench_nmpc: 156 of ~4000 steps were shortened). nu above the largest
-    // dynamics multiplier makes the merit exact; the first halving that does not raise
-    // it is taken; when none of kMeritHalvings does, the full step (the plain SQP). Of the
-    // bench's 1.7 % unconverged problems before, most were the QP accuracy floor below;
-    // the rest (cold starts, linear Gauss-Newton convergence) are not solved by this.
-    double nu = 1.0;
-    for (int k = 1; k <= kN; ++k) nu = std::max(nu, 2.0 * w_->sol.pi[k].head<kNx>().lpNorm<Eigen::Infinity>());
-    const std::array<State, kN + 1> x_old = w_->x;
-    const std::array<Input, kN + 1> u_old = w_->u;
-    double step = 0;
-    for (int k = 0; k <= kN; ++k)
-      step = std::max({step, w_->sol.x[k].head<kNx>().lpNorm<Eigen::Infinity>(), w_->sol.u[k].lpNorm<Eigen::Infinity>()});
-    const double phi0 = merit(p, x_old, u_old, nu);
-    double alpha = 1.0;
-    bool lowered = step < kNegligibleStep;  // at the solution to round-off: no search
-    for (int ls = 0; !lowered && ls <= kMeritHalvings; ++ls, alpha *= 0.5) {
-      w_->x = x_old;
-      w_->u = u_old;
-      apply_step(alpha);
-      // Not above phi0 beyond round-off (near the solution its changes are round-off).
-      if (merit(p, w_->x, w_->u, nu) <= phi0 + 1e-10 * std::max(1.0, std::abs(phi0))) {
-        lowered = true;
-        break;
-      }
-    }
-    if (step < kNegligibleStep) {
-      apply_step(1.0);
-    } else if (!lowered) {
-      ++s.merit_failures;
-      w_->x = x_old;
-      w_->u = u_old;
-      apply_step(1.0);
-    } else if (alpha < 1.0) {
-      ++s.short_steps;
-    }
+    take_merit_step(p, &s);
     s.sqp_iterations = it + 1;
     linearize(p);
     build_qp(p, w_->check);

@@ -159,15 +159,20 @@ void OffboardStateMachine::follow_px4(TimeNs now) {
   }
 }
 
-std::optional<OffboardCommand> OffboardStateMachine::hold_request(TimeNs now, bool px4_live) {
-  // Only while PX4 still flies offboard: once it left (Hold, its failsafe, a pilot) it decides.
-  if (!px4_live || nav_state_ != kNavStateOffboard) return std::nullopt;
+std::optional<OffboardCommand> OffboardStateMachine::send_at_retry_rate(const OffboardCommand& cmd, TimeNs now) {
   if (last_command_ && now - *last_command_ < from_sec(options_.command_retry_s)) return std::nullopt;
   last_command_ = now;
   ++commands_sent_;
-  ++hold_requests_;
-  return OffboardCommand{kCmdDoSetMode, kModeFlagCustomModeEnabled, kPx4CustomMainModeAuto,
-                         kPx4CustomSubModeAutoLoiter};
+  return cmd;
+}
+
+std::optional<OffboardCommand> OffboardStateMachine::hold_request(TimeNs now, bool px4_live) {
+  // Only while PX4 still flies offboard: once it left (Hold, its failsafe, a pilot) it decides.
+  if (!px4_live || nav_state_ != kNavStateOffboard) return std::nullopt;
+  auto cmd = send_at_retry_rate(
+      {kCmdDoSetMode, kModeFlagCustomModeEnabled, kPx4CustomMainModeAuto, kPx4CustomSubModeAutoLoiter}, now);
+  if (cmd) ++hold_requests_;
+  return cmd;
 }
 
 std::optional<OffboardCommand> OffboardStateMachine::update(TimeNs now) {
@@ -200,10 +205,7 @@ std::optional<OffboardCommand> OffboardStateMachine::update(TimeNs now) {
   else if (state_ == OffboardState::kArming)
     cmd = OffboardCommand{kCmdComponentArmDisarm, 1.0f, 0.0f};
   if (!cmd) return std::nullopt;
-  if (last_command_ && now - *last_command_ < from_sec(options_.command_retry_s)) return std::nullopt;
-  last_command_ = now;
-  ++commands_sent_;
-  return cmd;
+  return send_at_retry_rate(*cmd, now);
 }
 
 }  // namespace gust::px4

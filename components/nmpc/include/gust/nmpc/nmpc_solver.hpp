@@ -163,6 +163,7 @@ class NmpcSolver {
   void tighten(const NmpcProblem& p);
   void build_qp(const NmpcProblem& p, NmpcQp* qp);
   void apply_step(double alpha);
+  void take_merit_step(const NmpcProblem& p, NmpcSummary* s);  // converged mode, see the .cpp
   void finish(const NmpcProblem& p, NmpcSummary* s, NmpcPrediction* out);
   const CostWeights& weights(const NmpcProblem& p) const;
 

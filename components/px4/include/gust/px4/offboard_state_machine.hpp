@@ -118,6 +118,8 @@ class OffboardStateMachine {
   void go(OffboardState to, TimeNs at, std::string reason);
   void follow_px4(TimeNs now);
   std::optional<OffboardCommand> hold_request(TimeNs now, bool px4_live);
+  // cmd when command_retry_s has passed since the last command sent (then counted), else none.
+  std::optional<OffboardCommand> send_at_retry_rate(const OffboardCommand& cmd, TimeNs now);
 
   OffboardOptions options_;
   OffboardState state_ = OffboardState::kWaitingForPx4;
