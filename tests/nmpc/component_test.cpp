@@ -781,9 +781,10 @@ TEST(NmpcComponent, WhileForcesAreRefusedTheReachableSetUsesItsMaximumBound) {
 // An estimate outside nominal +- bound (a force step before the statistics confirm it):
 // the model force moves to the band's edge, so the reachable set covers the rest, instead
 // of the lagging nominal leaving a force error beyond anything it covers.
-double commanded_side_acceleration(bool nominal_within_bound) {
+double commanded_side_acceleration(bool nominal_within_bound, double model_force_band = 1.0) {
   NmpcComponentConfig config;
   config.nominal_within_bound = nominal_within_bound;
+  config.model_force_band = model_force_band;
   Loop loop(scenario("hover.yaml"), config);
   loop.bus.timer(50 * kNsPerMs, [&] {
     if (loop.bus.now() < 500 * kNsPerMs) return;
@@ -802,6 +803,19 @@ TEST(NmpcComponent, AnEstimateOutsideTheBoundMovesTheModelForceToTheBandsEdge) {
               within, lagging);
   EXPECT_LT(within, -1.0);               // countering most of the 1.7 m/s^2
   EXPECT_GT(lagging, -0.3);              // the nominal alone: nothing to counter
+}
+
+// model_force_band: the band is that fraction of the bound (0.3 here), so the model force
+// is 2 - 0.3 band: 2.0 (the estimate itself) at 0, 1.85 at 0.5, 1.7 at 1.
+TEST(NmpcComponent, TheModelForceBandSetsHowCloselyTheModelFollowsTheEstimate) {
+  const double at0 = commanded_side_acceleration(true, 0.0);
+  const double at5 = commanded_side_acceleration(true, 0.5);
+  const double at1 = commanded_side_acceleration(true, 1.0);
+  std::printf("commanded a_y after 0.4 s: %.3f (band 0), %.3f (0.5), %.3f (1) m/s^2\n", at0, at5, at1);
+  EXPECT_LT(at0, at5 - 0.02);
+  EXPECT_LT(at5, at1 - 0.02);
+  // The command scales with the model force: the steps are about equal (0.15 m/s^2 each).
+  EXPECT_NEAR((at5 - at0) / (at1 - at5), 1.0, 0.3);
 }
 
 std::vector<double> setpoint_trace() {

@@ -84,6 +84,8 @@ TEST(NmpcComponentConfig, ErrorsNameTheKey) {
   EXPECT_NE(component_load_error("component: {force_bound: 0}").find("component.force_bound"), std::string::npos);
   EXPECT_NE(component_load_error("component: {force_dead_band: -1}").find("component.force_dead_band"),
             std::string::npos);
+  EXPECT_NE(component_load_error("component: {model_force_band: 1.5}").find("component.model_force_band"),
+            std::string::npos);
   const std::string typo = component_load_error("component: {odometry_timeout: 1}");
   EXPECT_NE(typo.find("odometry_timeout"), std::string::npos) << typo;
   EXPECT_NE(typo.find("unknown key"), std::string::npos) << typo;

@@ -186,6 +186,30 @@ TEST(Scenario, ForestRespectsGapsKeepOutAndRegion) {
   }
 }
 
+// A region too small for the count (found by fuzzing: 70 trees with 3 m gaps took 0.4 s,
+// and 10000 would have taken hours): the search stops once the region is full, and the
+// loader names the shortfall. Many trees in a large region are placed with the gaps kept.
+TEST(Scenario, AFullForestRegionStopsTheSearch) {
+  ForestParams full;
+  full.count = 10000;
+  full.region_min = {0, 0};
+  full.region_max = {20, 20};
+  full.min_gap_m = 3.0;
+  const auto few = generate_forest(full, 1, {});
+  EXPECT_GT(few.size(), 10u);
+  EXPECT_LT(few.size(), 80u);  // (20 + 3.6)^2 / (3.6^2 sqrt(3) / 2) ~ 50 at the densest packing
+  ForestParams many = full;
+  many.count = 3000;
+  many.region_max = {400, 400};
+  many.min_gap_m = 1.0;
+  const auto trees = generate_forest(many, 2, {});
+  ASSERT_EQ(trees.size(), 3000u);
+  // The gaps hold between every pair (a bin search must not miss a neighbour).
+  for (size_t i = 0; i < trees.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      ASSERT_GE((trees[j].center - trees[i].center).norm() - trees[i].radius - trees[j].radius, 1.0 - 1e-12);
+}
+
 TEST(Scenario, EllipseReferenceIsConsistent) {
   EllipseReference e;
   e.center = {1, 2, 1.5};

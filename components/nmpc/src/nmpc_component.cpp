@@ -182,9 +182,9 @@ void NmpcComponent::on_force(const msg::ExternalForce& m) {
     // The band force_ +- force_bound_ holds the latest estimate (config comment).
     const Eigen::Vector3d est = msgs::to_eigen(m.force());
     for (int i = 0; i < 3; ++i) {
-      const double off = est[i] - force_[i];
-      if (std::abs(off) > force_bound_[i])
-        force_[i] = std::clamp(force_[i] + off - std::copysign(force_bound_[i], off), -config_.force_bound,
+      const double off = est[i] - force_[i], band = config_.model_force_band * force_bound_[i];
+      if (std::abs(off) > band)
+        force_[i] = std::clamp(force_[i] + off - std::copysign(band, off), -config_.force_bound,
                                config_.force_bound);
     }
   }

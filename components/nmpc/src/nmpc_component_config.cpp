@@ -75,6 +75,7 @@ NmpcComponentConfig NmpcComponentConfig::load(const ConfigNode& root) {
   c.force_envelope = n.get<double>("force_envelope", c.force_envelope, in_range(1e-6, 100.0));
   c.adaptive_disturbance_bound = n.get<bool>("adaptive_disturbance_bound", c.adaptive_disturbance_bound);
   c.nominal_within_bound = n.get<bool>("nominal_within_bound", c.nominal_within_bound);
+  c.model_force_band = n.get<double>("model_force_band", c.model_force_band, in_range(0.0, 1.0));
   c.disturbance_bound_min = n.get<double>("disturbance_bound_min", c.disturbance_bound_min, in_range(0.0, 5.0));
   c.disturbance_bound_max = n.get<double>("disturbance_bound_max", c.disturbance_bound_max, in_range(1e-6, 5.0));
   c.corridor_wait_s = n.get<double>("corridor_wait_s", c.corridor_wait_s, in_range(0.0, 5.0));

@@ -5,6 +5,7 @@
 #include <limits>
 #include <random>
 #include <set>
+#include <unordered_map>
 
 #include "gust/core/math.hpp"
 
@@ -328,8 +329,22 @@ std::vector<Cylinder> generate_forest(const ForestParams& params, uint64_t seed,
   std::uniform_real_distribution<double> uy(params.region_min.y(), params.region_max.y());
   std::uniform_real_distribution<double> ur(params.radius_min_m, params.radius_max_m);
   std::vector<Cylinder> trees;
+  // Trees binned on cells no smaller than the largest centre distance that conflicts, so a
+  // candidate is tested against the 3 x 3 cells around it only: the work stays linear in
+  // the attempts, whatever the count (a scenario may ask for 10000 trees).
+  const double cell = 2.0 * params.radius_max_m + params.min_gap_m;
+  const auto cell_of = [&](const Eigen::Vector2d& c) {
+    return Eigen::Vector2d(std::floor((c.x() - params.region_min.x()) / cell),
+                           std::floor((c.y() - params.region_min.y()) / cell));
+  };
+  const auto key = [](int64_t i, int64_t j) { return (static_cast<uint64_t>(i) << 32) ^ static_cast<uint32_t>(j); };
+  std::unordered_map<uint64_t, std::vector<size_t>> bins;
+  // A region that holds no more trees stops the search (every later attempt would fail).
+  constexpr int kMaxConsecutiveRejects = 50000;
   const int max_attempts = 2000 * std::max(1, params.count);
-  for (int attempt = 0; attempt < max_attempts && static_cast<int>(trees.size()) < params.count;
+  int rejects = 0;
+  for (int attempt = 0; attempt < max_attempts && static_cast<int>(trees.size()) < params.count &&
+                        rejects < kMaxConsecutiveRejects;
        ++attempt) {
     Cylinder c;
     c.center = Eigen::Vector2d(ux(rng), uy(rng));
@@ -339,9 +354,22 @@ std::vector<Cylinder> generate_forest(const ForestParams& params, uint64_t seed,
     bool ok = true;
     for (const auto& k : keep_out_points)
       if ((k.head<2>() - c.center).norm() < c.radius + params.keep_out_m) ok = false;
-    for (const auto& o : trees)
-      if (ok && (o.center - c.center).norm() < o.radius + c.radius + params.min_gap_m) ok = false;
-    if (ok) trees.push_back(c);
+    const Eigen::Vector2d b = cell_of(c.center);
+    const auto bi = static_cast<int64_t>(b.x()), bj = static_cast<int64_t>(b.y());
+    for (int64_t i = bi - 1; ok && i <= bi + 1; ++i)
+      for (int64_t j = bj - 1; ok && j <= bj + 1; ++j) {
+        const auto it = bins.find(key(i, j));
+        if (it == bins.end()) continue;
+        for (const size_t t : it->second)
+          if ((trees[t].center - c.center).norm() < trees[t].radius + c.radius + params.min_gap_m) ok = false;
+      }
+    if (!ok) {
+      ++rejects;
+      continue;
+    }
+    rejects = 0;
+    bins[key(bi, bj)].push_back(trees.size());
+    trees.push_back(c);
   }
   return trees;
 }

@@ -22,8 +22,10 @@
 //     estimate is fresh and while estimates are being refused (the force is in doubt,
 //     e.g. the first keyframes of a real step); frs.disturbance_bound when not adaptive or
 //     without statistics. With `nominal_within_bound`, an axis whose raw `force` lies
-//     farther than that bound from b_ext moves b_ext to the band's edge (a step before the
-//     statistics confirm it: the rest of the error is then what the reachable set covers).
+//     farther than `model_force_band` x that bound from b_ext moves b_ext to the band's
+//     edge (a step before the statistics confirm it, a gust: the rest of the error is then
+//     what the reachable set covers; a half band follows a gust halfway without
+//     overshooting when the lagging estimate outlives it).
 //   reference_path (msg::ReferencePath, latched): stage k takes the path at
 //     t_k = t0 + k ts (position, velocity, acceleration: the feed-forward of
 //     NmpcConfig::feed_forward; linear between samples; yaw unwrapped; after the end: the
