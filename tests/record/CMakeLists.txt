@@ -22,8 +22,12 @@ if(TARGET gust_bag AND TARGET gust_replay)
 endif()
 
 # The MCAP writer and reader (no DDS).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GUST_TEST_ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(GUST_TEST_LZ4 REQUIRED IMPORTED_TARGET liblz4)
 add_executable(gust_mcap_tests mcap_test.cpp)
-target_link_libraries(gust_mcap_tests PRIVATE gust_record_lib GTest::gtest_main gust_warnings)
+target_link_libraries(gust_mcap_tests PRIVATE gust_record_lib PkgConfig::GUST_TEST_ZSTD PkgConfig::GUST_TEST_LZ4
+  GTest::gtest_main gust_warnings)
 gtest_discover_tests(gust_mcap_tests)
 
 # MCAP through the programs (one test on DDS domain 84), and the reference reader: @mcap/core in node, installed by

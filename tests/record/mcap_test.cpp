@@ -3,6 +3,8 @@
 // compression, round trips (also bag -> MCAP -> bag), a killed writer's and a truncated
 // file's complete chunks, and every kind of corrupt file giving a clear error.
 #include <gtest/gtest.h>
+#include <lz4frame.h>
+#include <zstd.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -540,4 +542,53 @@ TEST(Mcap, WriterRefusesBadOptionsAndOverwrites) {
 }
 
 }  // namespace
+// inflate_chunk allocates only what the compressed bytes can hold (fuzzing found a 64 KB file
+// whose chunk claimed 67 MB: 80 MB of memory and 0.5 s per read).
+TEST(Mcap, InflateChunkTrustsNoClaimBeyondTheFrame) {
+  std::vector<uint8_t> records(50000);
+  for (size_t i = 0; i < records.size(); ++i) records[i] = static_cast<uint8_t>((i * 7919) % 251);
+  const auto error_of = [](const std::string& codec, const std::vector<uint8_t>& packed, uint64_t claim) {
+    try {
+      inflate_chunk(codec, packed, claim, "chunk");
+      return std::string();
+    } catch (const BagError& e) {
+      return std::string(e.what());
+    }
+  };
+  // zstd with the content size in its header (ZSTD_compress, as the writer does).
+  std::vector<uint8_t> sized(ZSTD_compressBound(records.size()));
+  sized.resize(ZSTD_compress(sized.data(), sized.size(), records.data(), records.size(), 3));
+  EXPECT_EQ(inflate_chunk("zstd", sized, records.size(), "chunk"), records);
+  EXPECT_NE(error_of("zstd", sized, 67119825).find("the zstd frame holds 50000 bytes, uncompressed_size says 67119825"),
+            std::string::npos);
+  // A streamed zstd frame (no content size): decompressed in steps, the claim checked on the way.
+  std::vector<uint8_t> streamed(ZSTD_compressBound(records.size()));
+  {
+    ZSTD_CCtx* cc = ZSTD_createCCtx();
+    ZSTD_CCtx_setParameter(cc, ZSTD_c_contentSizeFlag, 0);
+    ZSTD_outBuffer out{streamed.data(), streamed.size(), 0};
+    ZSTD_inBuffer in{records.data(), records.size(), 0};
+    ASSERT_EQ(ZSTD_compressStream2(cc, &out, &in, ZSTD_e_end), 0u);
+    streamed.resize(out.pos);
+    ZSTD_freeCCtx(cc);
+  }
+  ASSERT_EQ(ZSTD_getFrameContentSize(streamed.data(), streamed.size()), ZSTD_CONTENTSIZE_UNKNOWN);
+  EXPECT_EQ(inflate_chunk("zstd", streamed, records.size(), "chunk"), records);
+  EXPECT_NE(error_of("zstd", streamed, 1u << 30).find("the records decompress to 50000 bytes"), std::string::npos);
+  EXPECT_NE(error_of("zstd", streamed, 1000).find("holds more than uncompressed_size (1000 bytes)"), std::string::npos);
+  // lz4 without a content size (as the writer does): at most 256:1.
+  LZ4F_preferences_t prefs{};
+  std::vector<uint8_t> lz(LZ4F_compressFrameBound(records.size(), &prefs));
+  lz.resize(LZ4F_compressFrame(lz.data(), lz.size(), records.data(), records.size(), &prefs));
+  EXPECT_EQ(inflate_chunk("lz4", lz, records.size(), "chunk"), records);
+  EXPECT_NE(error_of("lz4", lz, 1u << 30).find("beyond the codec's ratio"), std::string::npos);
+  EXPECT_NE(error_of("lz4", lz, 60000).find("the records decompress to 50000 bytes, uncompressed_size says 60000"),
+            std::string::npos);
+  // Not a frame at all, and no compression.
+  EXPECT_NE(error_of("zstd", {1, 2, 3, 4, 5, 6, 7, 8}, 8).find("not a zstd frame"), std::string::npos);
+  EXPECT_EQ(inflate_chunk("", records, records.size(), "chunk"), records);
+  EXPECT_NE(error_of("", records, 7).find("the records decompress to 50000 bytes, uncompressed_size says 7"),
+            std::string::npos);
+}
+
 }  // namespace gust::record

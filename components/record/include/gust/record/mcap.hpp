@@ -120,6 +120,13 @@ class McapWriter : public RecordingWriter {
   std::map<uint16_t, uint64_t> channel_counts_;
 };
 
+// Decompresses one chunk's records ("" = none, "zstd", "lz4") to exactly uncompressed_size
+// bytes, allocating no more than the compressed bytes can hold: a frame that states its
+// size must state uncompressed_size, a zstd frame that does not is streamed, an lz4 frame
+// that does not may claim at most lz4's 256:1. Throws BagError prefixed by `where`.
+std::vector<uint8_t> inflate_chunk(const std::string& compression, std::vector<uint8_t> packed,
+                                   uint64_t uncompressed_size, const std::string& where);
+
 class McapReader : public RecordingReader {
  public:
   // Opens and indexes the file. Throws BagError on a file that is not MCAP or is corrupt
