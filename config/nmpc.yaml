@@ -57,7 +57,7 @@ component:                # the gust_nmpc process (nmpc_component_config.hpp)
   force_envelope: 9.81    # m/s^2 per axis: a larger estimate is a fault, refused (<= (max_thrust_g - 1) g)
   adaptive_disturbance_bound: true  # FRS bound = the estimator's residual_bound, clamped below
   nominal_within_bound: true        # the model force stays within the FRS bound of the latest estimate
-  model_force_band: 1.0             # that band's half-width as a fraction of the bound (0: the estimate itself)
+  model_force_band: 0.25            # that band's half-width as a fraction of the bound (0: the estimate itself)
   disturbance_bound_min: 0.3        # m/s^2, floor of the adaptive FRS bound
   disturbance_bound_max: 1.5        # m/s^2, ceiling (and the bound while the force is unknown)
   corridor_wait_s: 0.3    # s a new path flies inside the previous polytopes before braking for its corridor

@@ -781,7 +781,7 @@ TEST(NmpcComponent, WhileForcesAreRefusedTheReachableSetUsesItsMaximumBound) {
 // An estimate outside nominal +- bound (a force step before the statistics confirm it):
 // the model force moves to the band's edge, so the reachable set covers the rest, instead
 // of the lagging nominal leaving a force error beyond anything it covers.
-double commanded_side_acceleration(bool nominal_within_bound, double model_force_band = 1.0) {
+double commanded_side_acceleration(bool nominal_within_bound, double model_force_band) {
   NmpcComponentConfig config;
   config.nominal_within_bound = nominal_within_bound;
   config.model_force_band = model_force_band;
@@ -797,8 +797,8 @@ double commanded_side_acceleration(bool nominal_within_bound, double model_force
 }
 
 TEST(NmpcComponent, AnEstimateOutsideTheBoundMovesTheModelForceToTheBandsEdge) {
-  const double within = commanded_side_acceleration(true);
-  const double lagging = commanded_side_acceleration(false);
+  const double within = commanded_side_acceleration(true, 1.0);
+  const double lagging = commanded_side_acceleration(false, 1.0);
   std::printf("commanded a_y after 0.4 s: %.2f m/s^2 (model force at the band's edge, 1.7), %.2f (nominal 0)\n",
               within, lagging);
   EXPECT_LT(within, -1.0);               // countering most of the 1.7 m/s^2

@@ -24,8 +24,8 @@
 //     without statistics. With `nominal_within_bound`, an axis whose raw `force` lies
 //     farther than `model_force_band` x that bound from b_ext moves b_ext to the band's
 //     edge (a step before the statistics confirm it, a gust: the rest of the error is then
-//     what the reachable set covers; a half band follows a gust halfway without
-//     overshooting when the lagging estimate outlives it).
+//     what the reachable set covers; the default quarter band follows gusts closely
+//     without holding on to the lagging estimate when a gust ends).
 //   reference_path (msg::ReferencePath, latched): stage k takes the path at
 //     t_k = t0 + k ts (position, velocity, acceleration: the feed-forward of
 //     NmpcConfig::feed_forward; linear between samples; yaw unwrapped; after the end: the

@@ -55,8 +55,12 @@ struct NmpcComponentConfig {
   bool nominal_within_bound = true;
   // The band's half-width as a fraction of the bound, in [0, 1]: 1 lets the model force
   // sit anywhere within the reachable set's cover of the estimate; 0 makes it the latest
-  // estimate itself (the nominal then only sets the bound). `model_force_band`.
-  double model_force_band = 1.0;
+  // estimate itself (the nominal then only sets the bound). 0.25 from a sweep on the
+  // turbulent forest (docs/results.md, issue 16): in turbulence the bound is large, and a
+  // model force up to a whole bound off the estimate left the vehicle offset by every gust;
+  // the estimate itself (0) over-corrects when a gust ends before the lagging estimate does.
+  // `model_force_band`.
+  double model_force_band = 0.25;
   double disturbance_bound_min = 0.3;  // `disturbance_bound_min`, m/s^2, in [0, disturbance_bound_max]
   double disturbance_bound_max = 1.5;  // `disturbance_bound_max`, m/s^2, in (0, 5]
   // Never unconstrained: a new path is flown with the previous corridor's polytopes that
