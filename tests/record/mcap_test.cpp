@@ -585,7 +585,14 @@ TEST(Mcap, InflateChunkTrustsNoClaimBeyondTheFrame) {
   EXPECT_NE(error_of("lz4", lz, 60000).find("the records decompress to 50000 bytes, uncompressed_size says 60000"),
             std::string::npos);
   // Not a frame at all, and no compression.
-  EXPECT_NE(error_of("zstd", {1, 2, 3, 4, 5, 6, 7, 8}, 8).find("not a zstd frame"), std::string::npos);
+  EXPECT_NE(error_of("zstd", {1, 2, 3, 4, 5, 6, 7, 8}, 8).find("not zstd frames (at byte 0)"), std::string::npos);
+  // Two frames in one chunk: their stated sizes add up.
+  std::vector<uint8_t> two = sized;
+  two.insert(two.end(), sized.begin(), sized.end());
+  std::vector<uint8_t> twice = records;
+  twice.insert(twice.end(), records.begin(), records.end());
+  EXPECT_EQ(inflate_chunk("zstd", two, twice.size(), "chunk"), twice);
+  EXPECT_NE(error_of("zstd", two, records.size()).find("frame holds 100000 bytes"), std::string::npos);
   EXPECT_EQ(inflate_chunk("", records, records.size(), "chunk"), records);
   EXPECT_NE(error_of("", records, 7).find("the records decompress to 50000 bytes, uncompressed_size says 7"),
             std::string::npos);

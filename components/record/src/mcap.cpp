@@ -843,8 +843,19 @@ std::vector<uint8_t> inflate_chunk(const std::string& compression, std::vector<u
   if (compression.empty()) {
     out = std::move(packed);
   } else if (compression == "zstd") {
-    const unsigned long long stated = ZSTD_getFrameContentSize(packed.data(), packed.size());
-    if (stated == ZSTD_CONTENTSIZE_ERROR) throw BagError(where + ": zstd decompression failed: the records are not a zstd frame");
+    // The content sizes the frames state, summed (a chunk may hold several frames).
+    unsigned long long stated = 0;
+    for (size_t at = 0; at < packed.size() && stated != ZSTD_CONTENTSIZE_UNKNOWN;) {
+      const size_t frame = ZSTD_findFrameCompressedSize(packed.data() + at, packed.size() - at);
+      const unsigned long long size =
+          ZSTD_isError(frame) ? ZSTD_CONTENTSIZE_ERROR : ZSTD_getFrameContentSize(packed.data() + at, frame);
+      if (size == ZSTD_CONTENTSIZE_ERROR)
+        throw BagError(where + ": zstd decompression failed: the records are not zstd frames (at byte " +
+                       std::to_string(at) + ")");
+      stated = size == ZSTD_CONTENTSIZE_UNKNOWN ? size : stated + size;
+      at += frame;
+    }
+    if (packed.empty()) throw BagError(where + ": zstd decompression failed: the records are not zstd frames (empty)");
     if (stated != ZSTD_CONTENTSIZE_UNKNOWN) {
       check_claim("zstd", true, stated, 0);
       // zstd's densest blocks (runs of one byte) give about 32768:1; a header stating more

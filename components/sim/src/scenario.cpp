@@ -333,9 +333,11 @@ std::vector<Cylinder> generate_forest(const ForestParams& params, uint64_t seed,
   // candidate is tested against the 3 x 3 cells around it only: the work stays linear in
   // the attempts, whatever the count (a scenario may ask for 10000 trees).
   const double cell = 2.0 * params.radius_max_m + params.min_gap_m;
+  // (Clamped so that any finite region converts to an index; far bins may share a key,
+  // which only costs extra distance tests.)
   const auto cell_of = [&](const Eigen::Vector2d& c) {
-    return Eigen::Vector2d(std::floor((c.x() - params.region_min.x()) / cell),
-                           std::floor((c.y() - params.region_min.y()) / cell));
+    const auto index = [&](double d) { return std::clamp(std::floor(d / cell), -1e15, 1e15); };
+    return Eigen::Vector2d(index(c.x() - params.region_min.x()), index(c.y() - params.region_min.y()));
   };
   const auto key = [](int64_t i, int64_t j) { return (static_cast<uint64_t>(i) << 32) ^ static_cast<uint32_t>(j); };
   std::unordered_map<uint64_t, std::vector<size_t>> bins;
