@@ -198,6 +198,9 @@ TEST(Scenario, AFullForestRegionStopsTheSearch) {
   const auto few = generate_forest(full, 1, {});
   EXPECT_GT(few.size(), 10u);
   EXPECT_LT(few.size(), 80u);  // (20 + 3.6)^2 / (3.6^2 sqrt(3) / 2) ~ 50 at the densest packing
+  for (size_t i = 0; i < few.size(); ++i)  // packed to the limit: every neighbour bin mattered
+    for (size_t j = 0; j < i; ++j)
+      ASSERT_GE((few[j].center - few[i].center).norm() - few[i].radius - few[j].radius, 3.0 - 1e-12);
   ForestParams many = full;
   many.count = 3000;
   many.region_max = {400, 400};
