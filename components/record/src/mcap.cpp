@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cstring>
 #include <limits>
+#include <memory>
 
 #include "gust/record/bag.hpp"
 
@@ -58,8 +59,8 @@ const char* record_name(uint8_t op) {
 constexpr uint64_t kRecordHeaderBytes = 9;  // opcode + uint64 length
 constexpr uint64_t kFooterBytes = kRecordHeaderBytes + 20;
 constexpr uint64_t kMaxChunkBytes = uint64_t{1} << 30;  // refuse to inflate more than this
-// Largest output per input byte of an lz4 frame that does not state its size (the format
-// tops out near 255:1). zstd frames without a size are streamed instead.
+// Largest output per input byte a chunk may claim: lz4's format tops out near 255:1,
+// zstd's densest blocks (runs of one byte) near 32768:1.
 constexpr uint64_t kMaxLz4Ratio = 256;
 constexpr uint64_t kMaxZstdRatio = 32768;
 
@@ -828,14 +829,14 @@ void McapReader::read_summary(uint64_t summary_start, uint64_t footer_at) {
 
 std::vector<uint8_t> inflate_chunk(const std::string& compression, std::vector<uint8_t> packed,
                                    uint64_t uncompressed_size, const std::string& where) {
-  // Nothing is allocated for what the compressed bytes cannot hold: a frame that states its
-  // content size must state uncompressed_size, and an lz4 frame that does not may claim at
-  // most lz4's largest ratio (a few KB claiming a GB would otherwise cost that GB per read).
+  // Nothing is allocated for what the compressed bytes cannot hold: frames that state their
+  // content size must state uncompressed_size, and a claim allocated up front may not exceed
+  // the codec's largest ratio (a few KB claiming a GB would otherwise cost that GB per read).
   const auto check_claim = [&](const char* codec, bool known, uint64_t stated, uint64_t max_ratio) {
     if (known && stated != uncompressed_size)
       throw BagError(where + ": the " + codec + " frame holds " + std::to_string(stated) +
                      " bytes, uncompressed_size says " + std::to_string(uncompressed_size));
-    if (!known && uncompressed_size > max_ratio * packed.size() + 65536)
+    if (uncompressed_size > max_ratio * packed.size() + 65536)
       throw BagError(where + ": uncompressed_size " + std::to_string(uncompressed_size) + " from " +
                      std::to_string(packed.size()) + " " + codec + " bytes is beyond the codec's ratio");
   };
@@ -843,6 +844,7 @@ std::vector<uint8_t> inflate_chunk(const std::string& compression, std::vector<u
   if (compression.empty()) {
     out = std::move(packed);
   } else if (compression == "zstd") {
+    if (packed.empty()) throw BagError(where + ": zstd decompression failed: the records are not zstd frames (empty)");
     // The content sizes the frames state, summed (a chunk may hold several frames).
     unsigned long long stated = 0;
     for (size_t at = 0; at < packed.size() && stated != ZSTD_CONTENTSIZE_UNKNOWN;) {
@@ -855,75 +857,51 @@ std::vector<uint8_t> inflate_chunk(const std::string& compression, std::vector<u
       stated = size == ZSTD_CONTENTSIZE_UNKNOWN ? size : stated + size;
       at += frame;
     }
-    if (packed.empty()) throw BagError(where + ": zstd decompression failed: the records are not zstd frames (empty)");
     if (stated != ZSTD_CONTENTSIZE_UNKNOWN) {
-      check_claim("zstd", true, stated, 0);
-      // zstd's densest blocks (runs of one byte) give about 32768:1; a header stating more
-      // than that of its bytes is a lie, not a frame to allocate for.
-      if (stated > kMaxZstdRatio * packed.size() + 65536)
-        throw BagError(where + ": the zstd frame states " + std::to_string(stated) + " bytes from " +
-                       std::to_string(packed.size()) + ", beyond zstd's ratio");
+      check_claim("zstd", true, stated, kMaxZstdRatio);
       out.resize(uncompressed_size);
       const size_t n = ZSTD_decompress(out.data(), out.size(), packed.data(), packed.size());
       if (ZSTD_isError(n)) throw BagError(where + ": zstd decompression failed: " + ZSTD_getErrorName(n));
       out.resize(n);
     } else {
-      // A streamed frame: the output grows with what it really holds, up to uncompressed_size.
-      ZSTD_DStream* ds = ZSTD_createDStream();
-      if (ds == nullptr) throw BagError(where + ": zstd: cannot create a decompression stream");
+      // A streamed frame: no claim to check up front; the output grows with what it really
+      // holds, up to uncompressed_size.
+      const std::unique_ptr<ZSTD_DStream, size_t (*)(ZSTD_DStream*)> ds(ZSTD_createDStream(), &ZSTD_freeDStream);
+      if (!ds) throw BagError(where + ": zstd: cannot create a decompression stream");
       std::vector<uint8_t> buf(ZSTD_DStreamOutSize());
       ZSTD_inBuffer in{packed.data(), packed.size(), 0};
-      std::string error;
-      while (error.empty()) {
+      for (;;) {
         ZSTD_outBuffer o{buf.data(), buf.size(), 0};
-        const size_t r = ZSTD_decompressStream(ds, &o, &in);
-        if (ZSTD_isError(r)) {
-          error = std::string("zstd decompression failed: ") + ZSTD_getErrorName(r);
-        } else if (out.size() + o.pos > uncompressed_size) {
-          error = "the zstd frame holds more than uncompressed_size (" + std::to_string(uncompressed_size) + " bytes)";
-        } else {
-          out.insert(out.end(), buf.data(), buf.data() + o.pos);
-          if (r == 0 || (o.pos == 0 && in.pos == in.size)) break;  // frame done, or input used up
-        }
+        const size_t r = ZSTD_decompressStream(ds.get(), &o, &in);
+        if (ZSTD_isError(r)) throw BagError(where + ": zstd decompression failed: " + ZSTD_getErrorName(r));
+        if (out.size() + o.pos > uncompressed_size)
+          throw BagError(where + ": the zstd frame holds more than uncompressed_size (" +
+                         std::to_string(uncompressed_size) + " bytes)");
+        out.insert(out.end(), buf.data(), buf.data() + o.pos);
+        if (r == 0 || (o.pos == 0 && in.pos == in.size)) break;  // frame done, or input used up
       }
-      ZSTD_freeDStream(ds);
-      if (!error.empty()) throw BagError(where + ": " + error);
     }
   } else if (compression == "lz4") {
-    LZ4F_dctx* ctx = nullptr;
-    if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION)))
+    LZ4F_dctx* raw = nullptr;
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION)))
       throw BagError(where + ": lz4: cannot create a decompression context");
-    {
-      LZ4F_frameInfo_t info{};
-      size_t header = packed.size();
-      const size_t rc_info = LZ4F_getFrameInfo(ctx, &info, packed.data(), &header);
-      if (LZ4F_isError(rc_info)) {
-        LZ4F_freeDecompressionContext(ctx);
-        throw BagError(where + ": lz4 frame header: " + LZ4F_getErrorName(rc_info));
-      }
-      try {
-        check_claim("lz4", info.contentSize != 0, info.contentSize, kMaxLz4Ratio);  // 0: not stated
-      } catch (...) {
-        LZ4F_freeDecompressionContext(ctx);
-        throw;
-      }
-      // getFrameInfo consumed the header: decompress from where it stopped.
-      packed.erase(packed.begin(), packed.begin() + static_cast<std::ptrdiff_t>(header));
-    }
+    const std::unique_ptr<LZ4F_dctx, LZ4F_errorCode_t (*)(LZ4F_dctx*)> ctx(raw, &LZ4F_freeDecompressionContext);
+    LZ4F_frameInfo_t info{};
+    size_t header = packed.size();
+    const size_t rc_info = LZ4F_getFrameInfo(ctx.get(), &info, packed.data(), &header);
+    if (LZ4F_isError(rc_info)) throw BagError(where + ": lz4 frame header: " + LZ4F_getErrorName(rc_info));
+    check_claim("lz4", info.contentSize != 0, info.contentSize, kMaxLz4Ratio);  // contentSize 0: not stated
+    // getFrameInfo consumed the header: decompress from where it stopped.
     out.resize(uncompressed_size);
-    size_t in_at = 0, out_at = 0, rc = 1;
+    size_t in_at = header, out_at = 0, rc = 1;
     while (rc != 0 && in_at < packed.size()) {
       size_t in_n = packed.size() - in_at, out_n = out.size() - out_at;
-      rc = LZ4F_decompress(ctx, out.data() + out_at, &out_n, packed.data() + in_at, &in_n, nullptr);
-      if (LZ4F_isError(rc)) {
-        LZ4F_freeDecompressionContext(ctx);
-        throw BagError(where + ": lz4 decompression failed: " + LZ4F_getErrorName(rc));
-      }
+      rc = LZ4F_decompress(ctx.get(), out.data() + out_at, &out_n, packed.data() + in_at, &in_n, nullptr);
+      if (LZ4F_isError(rc)) throw BagError(where + ": lz4 decompression failed: " + LZ4F_getErrorName(rc));
       in_at += in_n;
       out_at += out_n;
       if (in_n == 0 && out_n == 0) break;  // no progress: the output is full
     }
-    LZ4F_freeDecompressionContext(ctx);
     if (rc != 0) throw BagError(where + ": lz4 data is cut short or larger than uncompressed_size");
     out.resize(out_at);
   } else {

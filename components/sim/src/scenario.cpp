@@ -333,12 +333,9 @@ std::vector<Cylinder> generate_forest(const ForestParams& params, uint64_t seed,
   // candidate is tested against the 3 x 3 cells around it only: the work stays linear in
   // the attempts, whatever the count (a scenario may ask for 10000 trees).
   const double cell = 2.0 * params.radius_max_m + params.min_gap_m;
-  // (Clamped so that any finite region converts to an index; far bins may share a key,
-  // which only costs extra distance tests.)
-  const auto cell_of = [&](const Eigen::Vector2d& c) {
-    const auto index = [&](double d) { return std::clamp(std::floor(d / cell), -1e15, 1e15); };
-    return Eigen::Vector2d(index(c.x() - params.region_min.x()), index(c.y() - params.region_min.y()));
-  };
+  // Bin index along one axis, clamped so that any finite region converts (far bins may
+  // then share a key, which only costs extra distance tests).
+  const auto bin = [&](double d) { return static_cast<int64_t>(std::clamp(std::floor(d / cell), -1e15, 1e15)); };
   const auto key = [](int64_t i, int64_t j) { return (static_cast<uint64_t>(i) << 32) ^ static_cast<uint32_t>(j); };
   std::unordered_map<uint64_t, std::vector<size_t>> bins;
   // A region that holds no more trees stops the search (every later attempt would fail).
@@ -356,8 +353,7 @@ std::vector<Cylinder> generate_forest(const ForestParams& params, uint64_t seed,
     bool ok = true;
     for (const auto& k : keep_out_points)
       if ((k.head<2>() - c.center).norm() < c.radius + params.keep_out_m) ok = false;
-    const Eigen::Vector2d b = cell_of(c.center);
-    const auto bi = static_cast<int64_t>(b.x()), bj = static_cast<int64_t>(b.y());
+    const int64_t bi = bin(c.center.x() - params.region_min.x()), bj = bin(c.center.y() - params.region_min.y());
     for (int64_t i = bi - 1; ok && i <= bi + 1; ++i)
       for (int64_t j = bj - 1; ok && j <= bj + 1; ++j) {
         const auto it = bins.find(key(i, j));

@@ -121,9 +121,10 @@ class McapWriter : public RecordingWriter {
 };
 
 // Decompresses one chunk's records ("" = none, "zstd", "lz4") to exactly uncompressed_size
-// bytes, allocating no more than the compressed bytes can hold: a frame that states its
-// size must state uncompressed_size, a zstd frame that does not is streamed, an lz4 frame
-// that does not may claim at most lz4's 256:1. Throws BagError prefixed by `where`.
+// bytes, allocating no more than the compressed bytes can hold: frames that state their
+// size must state uncompressed_size, a size allocated up front may not exceed the codec's
+// largest ratio (lz4 256:1, zstd 32768:1), and zstd frames that state no size are streamed.
+// Throws BagError prefixed by `where`.
 std::vector<uint8_t> inflate_chunk(const std::string& compression, std::vector<uint8_t> packed,
                                    uint64_t uncompressed_size, const std::string& where);
 
