@@ -6,6 +6,8 @@ chord_tolerance: 0.05     # m, path samples inside a seed may leave its chord by
 max_polytopes: 200        # per corridor
 grid_cell: 0.5            # m, bucket size of the obstacle point grid
 require_map: true         # no corridor before the first occupancy_map (never from the boxes alone)
+map_policy:
+  hidden_depth: 0.5       # m, unknown voxels this deep behind a seen surface (from the vehicle) are obstacles: an obstacle's unseen back
 polytope:
   box_half_extent: [2.0, 2.0, 1.0]  # m, local box around the seed (points cropped to it)
   inflation_radius: 0.12  # m, obstacles keep this distance from every polytope: the voxel's half diagonal

@@ -19,6 +19,7 @@ geofence:                     # m, world: goals outside are refused, paths never
 map_policy:
   unknown_in_window: free     # unknown voxels inside the window (replans cover new obstacles)
   outside_window: occupied    # the search stays inside the map window
+  hidden_depth: 0.5          # m, unknown voxels this deep behind a seen surface (from the vehicle) are occupied: an obstacle's unseen back
 search:
   input_levels: [-3.0, -1.5, 0.0, 1.5, 3.0]   # m/s^2 per axis of the INPUT (125 primitives)
   force_balance_level: true   # per axis, the interior level nearest -force becomes -force

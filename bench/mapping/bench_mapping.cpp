@@ -89,6 +89,9 @@ std::vector<Scan> render_scans(const std::vector<synthetic::Box>& scene, int w, 
 struct RunFigures {
   double mpts_per_s = 0, rays_per_s = 0, filter_ms = 0, update_ms = 0, insert_ms = 0;
   double latency_ms = 0, latency_p95_ms = 0, serialize_ms = 0, parse_ms = 0;
+  // The frontend's parse: unknown voxels up to 0.5 m behind a seen surface made occupied.
+  double parse_inferred_ms = 0;
+  size_t inferred_voxels = 0;
   double rays_per_scan = 0;
   size_t map_bytes = 0, window_nodes = 0;
 };
@@ -98,7 +101,8 @@ RunFigures run(const std::vector<Scan>& scans) {
   RunFigures f;
   double total_s = 0;
   size_t points = 0, rays = 0;
-  std::vector<double> filt, upd, ins, lat, ser, par;
+  std::vector<double> filt, upd, ins, lat, ser, par, par_inferred;
+  const OccupancyPolicy frontend_policy{UnknownPolicy::kFree, UnknownPolicy::kOccupied, 0.5};
   for (size_t i = 0; i < scans.size(); ++i) {
     const auto t0 = Clock::now();
     const InsertSummary s = b.insert(scans[i].points, scans[i].pose, static_cast<int64_t>(i) * 66'000'000);
@@ -107,6 +111,9 @@ RunFigures run(const std::vector<Scan>& scans) {
     const auto t2 = Clock::now();
     const auto view = OccupancyView::parse(snap);
     const auto t3 = Clock::now();
+    const auto inferred = OccupancyView::parse(snap, frontend_policy);
+    par_inferred.push_back(ms(t3, Clock::now()));
+    if (inferred) f.inferred_voxels = inferred->inferred_count();
     if (i % 20 == 0) std::fprintf(stderr, "  scan %zu: %s\n", i, s.brief().c_str());
     if (!s.accepted || !view) std::fprintf(stderr, "scan %zu: %s\n", i, s.brief().c_str());
     total_s += ms(t0, t1) * 1e-3;
@@ -131,6 +138,7 @@ RunFigures run(const std::vector<Scan>& scans) {
   f.latency_p95_ms = percentile(lat, 0.95);
   f.serialize_ms = median(ser);
   f.parse_ms = median(par);
+  f.parse_inferred_ms = median(par_inferred);
   return f;
 }
 
@@ -206,10 +214,11 @@ int main() {
 
   auto line = [](const char* name, const RunFigures& f) {
     std::printf("%s: %.2f Mpts/s input (%.2f M rays/s, %.0f rays/scan after filter); insert median "
-                "%.2f ms (filter %.2f, update %.2f); serialize %.2f ms; parse %.2f ms; latency median "
+                "%.2f ms (filter %.2f, update %.2f); serialize %.2f ms; parse %.2f ms (%.2f ms inferring %zu "
+                "hidden voxels); latency median "
                 "%.2f ms, p95 %.2f ms; window %zu nodes, %zu bytes\n",
                 name, f.mpts_per_s, f.rays_per_s, f.rays_per_scan, f.insert_ms, f.filter_ms, f.update_ms,
-                f.serialize_ms, f.parse_ms, f.latency_ms, f.latency_p95_ms, f.window_nodes, f.map_bytes);
+                f.serialize_ms, f.parse_ms, f.parse_inferred_ms, f.inferred_voxels, f.latency_ms, f.latency_p95_ms, f.window_nodes, f.map_bytes);
   };
   line("160x120", fs);
   line("320x240", fl);
@@ -218,11 +227,12 @@ int main() {
   std::printf(
       "{\"insert_mpts_per_s\": %.3f, \"insert_mpts_per_s_160x120\": %.3f, \"insert_mpts_per_s_320x240\": %.3f, "
       "\"insert_rays_per_s_320x240\": %.3f, \"latency_ms\": %.3f, \"latency_p95_ms\": %.3f, "
-      "\"insert_ms_320x240\": %.3f, \"serialize_ms\": %.3f, \"view_parse_ms\": %.3f, \"map_bytes\": %zu, "
+      "\"insert_ms_320x240\": %.3f, \"serialize_ms\": %.3f, \"view_parse_ms\": %.3f, "
+      "\"view_parse_inferred_ms\": %.3f, \"inferred_voxels\": %zu, \"map_bytes\": %zu, "
       "\"octomap_plain_mpts_per_s\": %.3f, \"octomap_discrete_mpts_per_s\": %.3f, "
       "\"inflated_query_ns\": %.1f, \"box_query_us\": %.2f, \"scans\": %d, \"count\": \"input points\"}\n",
       fl.mpts_per_s, fs.mpts_per_s, fl.mpts_per_s, fl.rays_per_s, fl.latency_ms, fl.latency_p95_ms, fl.insert_ms,
-      fl.serialize_ms, fl.parse_ms, fl.map_bytes, plain, discrete, inflated_ns, box_us, kScans);
+      fl.serialize_ms, fl.parse_ms, fl.parse_inferred_ms, fl.inferred_voxels, fl.map_bytes, plain, discrete, inflated_ns, box_us, kScans);
   std::fprintf(stderr, "  total %.1f s\n", ms(start, Clock::now()) * 1e-3);
   return 0;
 }

@@ -156,6 +156,8 @@ TEST(CorridorComponent, CoversAPathThroughFreeSpaceSafelyAndShippedConfigLoads) 
   const CorridorComponentConfig loaded = CorridorComponentConfig::load(root);
   root.finish();
   EXPECT_DOUBLE_EQ(loaded.corridor.polytope.inflation_radius, 0.12);
+  EXPECT_DOUBLE_EQ(loaded.map_policy.hidden_depth, CorridorComponentConfig{}.map_policy.hidden_depth);
+  EXPECT_DOUBLE_EQ(loaded.map_policy.hidden_depth, 0.5);
 
   Fixture f;
   const msg::OccupancyMap map = make_map(forest(), 1);
@@ -340,6 +342,13 @@ TEST(CorridorComponentConfig, BadValueNamesTheKey) {
     FAIL() << "accepted a negative radius";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("inflation_radius"), std::string::npos) << e.what();
+  }
+  auto policy = ConfigNode::load_string("map_policy: {hidden_depth: 3}\n", "corridor.yaml");
+  try {
+    CorridorComponentConfig::load(policy);
+    FAIL() << "accepted 3 m";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("map_policy.hidden_depth"), std::string::npos) << e.what();
   }
   auto unknown = ConfigNode::load_string("seed_lenght: 1.0\n", "corridor.yaml");
   CorridorComponentConfig::load(unknown);

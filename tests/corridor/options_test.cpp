@@ -27,7 +27,8 @@ TEST(CorridorOptions, DefaultsAreValidAndMatchTheShippedFile) {
   EXPECT_EQ(CorridorOptions{}.validate(), "");
   auto root = ConfigNode::load_file(std::string(GUST_SOURCE_DIR) + "/config/corridor.yaml");
   const CorridorOptions o = CorridorOptions::load(root);
-  EXPECT_TRUE(root.get<bool>("require_map", false));  // CorridorComponentConfig's key
+  EXPECT_TRUE(root.get<bool>("require_map", false));  // CorridorComponentConfig's keys
+  EXPECT_DOUBLE_EQ(root.child("map_policy").get<double>("hidden_depth", -1.0), 0.5);
   root.finish();
   const CorridorOptions d;
   EXPECT_EQ(o.polytope.box_half_extent, d.polytope.box_half_extent);

@@ -30,7 +30,7 @@ constexpr double kReferenceDt = 0.05;
 
 // Surface points of random boxes and vertical cylinders plus clouds of random voxels,
 // scanned once from the window centre into a MapBuilder and parsed back.
-mapping::OccupancyView random_map(uint64_t seed) {
+mapping::OccupancyView random_map(uint64_t seed, const mapping::OccupancyPolicy& policy) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> ux(-3.5, 3.5), uz(0.0, 3.0), u01(0.0, 1.0);
   std::vector<Eigen::Vector3d> pts;
@@ -66,7 +66,7 @@ mapping::OccupancyView random_map(uint64_t seed) {
   std::string error;
   const auto snapshot = test_worlds::scan_snapshot(pts, kCenter, kHalf, kVoxel, &error);
   EXPECT_TRUE(snapshot) << error;
-  auto view = mapping::OccupancyView::parse(*snapshot, {}, &error);
+  auto view = mapping::OccupancyView::parse(*snapshot, policy, &error);
   EXPECT_TRUE(view) << error;
   return std::move(*view);
 }
@@ -91,15 +91,16 @@ struct Outcome {
 };
 
 // Runs the random problems; `rule` true: the search checks at search_check_radius(),
-// false: at the corridor's own radius (equal radii).
-Outcome run(bool rule, int maps) {
+// false: at the corridor's own radius (equal radii). Frontend and corridor read the map
+// with the same `policy`.
+Outcome run(bool rule, int maps, const mapping::OccupancyPolicy& policy = {}) {
   const corridor::CorridorOptions corridor_options;  // the corridor's shipped defaults
   const double rc = corridor_options.polytope.inflation_radius;
   corridor::CorridorBuilder corridor(corridor_options);
   Outcome out;
   const std::vector<SearchOptions> opts = variants();
   for (int m = 0; m < maps; ++m) {
-    const mapping::OccupancyView view = random_map(1000 + static_cast<uint64_t>(m));
+    const mapping::OccupancyView view = random_map(1000 + static_cast<uint64_t>(m), policy);
     std::mt19937_64 rng(77 + static_cast<uint64_t>(m));
     std::uniform_real_distribution<double> ux(-3.4, 3.4), uz(0.4, 3.0), uf(-2.0, 2.0);
     for (size_t v = 0; v < opts.size(); ++v) {
@@ -185,6 +186,16 @@ TEST(ClearanceRule, TubeRadiusFitsTheSafeEllipsoidsLargestAxis) {
 TEST(ClearanceRule, EveryFrontEndPathGetsACorridorOnRandomMaps) {
   const Outcome o = run(/*rule=*/true, 40);
   EXPECT_GT(o.paths, 100);
+  EXPECT_EQ(o.refused, 0) << o.first_refusal;
+}
+
+// The shipped map policy (frontend and corridor: an obstacle's unseen back is solid) keeps
+// the rule: both see the same occupied voxels.
+TEST(ClearanceRule, EveryFrontEndPathGetsACorridorWithTheShippedMapPolicy) {
+  const mapping::OccupancyPolicy shipped{mapping::UnknownPolicy::kFree, mapping::UnknownPolicy::kOccupied, 0.5};
+  EXPECT_GT(random_map(1000, shipped).inferred_count(), 0u);
+  const Outcome o = run(/*rule=*/true, 20, shipped);
+  EXPECT_GT(o.paths, 50);
   EXPECT_EQ(o.refused, 0) << o.first_refusal;
 }
 

@@ -648,6 +648,8 @@ TEST(FrontendComponentConfig, ShippedFileLoadsStrictlyWithTheDefaults) {
   EXPECT_DOUBLE_EQ(c.hold_duration_s, d.hold_duration_s);
   EXPECT_EQ(c.map_policy.unknown_in_window, d.map_policy.unknown_in_window);
   EXPECT_EQ(c.map_policy.outside_window, d.map_policy.outside_window);
+  EXPECT_DOUBLE_EQ(c.map_policy.hidden_depth, d.map_policy.hidden_depth);
+  EXPECT_DOUBLE_EQ(d.map_policy.hidden_depth, 0.5);
   EXPECT_DOUBLE_EQ(c.frontend.search.time_budget_ms, d.frontend.search.time_budget_ms);
   EXPECT_DOUBLE_EQ(c.force_envelope, d.force_envelope);
   EXPECT_DOUBLE_EQ(c.corridor_inflation_radius, d.corridor_inflation_radius);
@@ -660,6 +662,9 @@ TEST(FrontendComponentConfig, ShippedFileLoadsStrictlyWithTheDefaults) {
   // One clearance rule: the frontend's idea of the corridor radius is the corridor's.
   const ConfigNode corridor = ConfigNode::load_file(GUST_SOURCE_DIR "/config/corridor.yaml");
   EXPECT_DOUBLE_EQ(corridor.child("polytope").get<double>("inflation_radius", -1.0), c.corridor_inflation_radius);
+  // ... and the frontend reads an obstacle's unseen back at least as solid as the corridor.
+  EXPECT_GE(c.map_policy.hidden_depth,
+            corridor.child("map_policy").get<double>("hidden_depth", -1.0));
 }
 
 TEST(FrontendComponentConfig, BadValuesNameTheKey) {
@@ -676,6 +681,7 @@ TEST(FrontendComponentConfig, BadValuesNameTheKey) {
   EXPECT_NE(error("tick_rate_hz: 0.5\n").find("key 'tick_rate_hz'"), std::string::npos);
   EXPECT_NE(error("hold_deceleration: 0\n").find("key 'hold_deceleration'"), std::string::npos);
   EXPECT_NE(error("map_policy:\n  outside_window: maybe\n").find("map_policy.outside_window"), std::string::npos);
+  EXPECT_NE(error("map_policy:\n  hidden_depth: 2.5\n").find("map_policy.hidden_depth"), std::string::npos);
   EXPECT_NE(error("tick_rate: 20\n").find("tick_rate"), std::string::npos);
   EXPECT_NE(error("force_envelope: 0\n").find("key 'force_envelope'"), std::string::npos);
   EXPECT_NE(error("geofence:\n  min: [0, 0, 0]\n  max: [1, -1, 1]\n").find("geofence.max"), std::string::npos);

@@ -103,6 +103,27 @@ TEST(OccupancyPolicy, LoadsAndRejectsUnknownValues) {
   EXPECT_EQ(p.outside_window, UnknownPolicy::kOccupied);  // default
   const OccupancyPolicy d;
   EXPECT_EQ(d.unknown_in_window, UnknownPolicy::kFree);
+  EXPECT_DOUBLE_EQ(p.hidden_depth, 0.0);  // default: off
+  auto near = ConfigNode::load_string("hidden_depth: 0.25\n", "frontend.yaml");
+  EXPECT_DOUBLE_EQ(OccupancyPolicy::load(near).hidden_depth, 0.25);
+  // Absent keys keep the caller's defaults.
+  const OccupancyPolicy defaults{UnknownPolicy::kOccupied, UnknownPolicy::kFree, 0.4};
+  auto empty = ConfigNode::load_string("{}\n", "frontend.yaml");
+  const OccupancyPolicy kept = OccupancyPolicy::load(empty, defaults);
+  EXPECT_EQ(kept.unknown_in_window, UnknownPolicy::kOccupied);
+  EXPECT_EQ(kept.outside_window, UnknownPolicy::kFree);
+  EXPECT_DOUBLE_EQ(kept.hidden_depth, 0.4);
+  for (const char* v : {"-0.1", "2.5", ".nan"}) {
+    auto wrong = ConfigNode::load_string(std::string("hidden_depth: ") + v + "\n", "frontend.yaml");
+    try {
+      OccupancyPolicy::load(wrong);
+      FAIL() << "accepted " << v;
+    } catch (const ConfigError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("hidden_depth"), std::string::npos) << m;
+      EXPECT_NE(m.find(std::string(v) == ".nan" ? "finite" : "[0, 2] m"), std::string::npos) << m;
+    }
+  }
   auto bad = ConfigNode::load_string("outside_window: maybe\n", "corridor.yaml");
   try {
     OccupancyPolicy::load(bad);

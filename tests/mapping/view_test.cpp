@@ -285,6 +285,78 @@ TEST(OccupancyView, BoxQueryMatchesBruteForce) {
   EXPECT_GT(total, 200u);
 }
 
+// A pillar seen from the front only: its back half is unknown. With hidden_depth the
+// unknown voxels up to that depth behind an occupied voxel, away from the viewpoint (the
+// window's centre), become occupied; free and occupied voxels never change, and the
+// unknown air beside the pillar stays unknown.
+TEST(OccupancyView, HiddenDepthMakesAnObstaclesUnseenBackSolid) {
+  const std::vector<Box> scene{{{-8, -8, -0.65}, {8, 8, -0.55}}, {{2.0, -0.3, -0.6}, {2.6, 0.3, 2.0}}};
+  MapBuilder builder{MapBuilderConfig{}};
+  synthetic::DepthCamera cam;
+  cam.width = 160;
+  cam.height = 120;
+  const Eigen::Vector3d at(0.0, 0.0, 0.8);
+  for (int i = 0; i < 3; ++i) {
+    const auto pose = pose_at(at, 0.0);
+    ASSERT_TRUE(builder.insert(synthetic::render(scene, cam, pose), pose, i).accepted);
+  }
+  const MapSnapshot snap = builder.serialize_window(at);
+  const Eigen::Vector3d viewpoint = 0.5 * (snap.min_bound + snap.max_bound);
+  ASSERT_LT((viewpoint - at).norm(), 0.1) << "the window is centred on the vehicle";
+  const OccupancyView raw = parse_ok(snap);
+  const OccupancyPolicy policy{UnknownPolicy::kFree, UnknownPolicy::kOccupied, 0.5};
+  const OccupancyView thick = parse_ok(snap, policy);
+  EXPECT_DOUBLE_EQ(thick.policy().hidden_depth, 0.5);
+  EXPECT_EQ(raw.inferred_count(), 0u);
+  EXPECT_GT(thick.inferred_count(), 300u);
+  EXPECT_EQ(thick.occupied_count(), raw.occupied_count() + thick.inferred_count());
+  EXPECT_EQ(thick.free_count(), raw.free_count());
+
+  // Every inferred voxel above the floor lies behind one of the pillar's seen voxels:
+  // within the depth (+ a voxel) and within a voxel of that voxel's line of sight.
+  const auto sources = raw.occupied_centers_in_box({1.5, -1.0, -0.5}, {3.5, 1.0, 2.5});
+  ASSERT_GT(sources.size(), 50u);
+  size_t changed = 0, checked = 0;
+  const double r = snap.resolution;
+  for_each_voxel(snap.min_bound, snap.max_bound, r, [&](const Eigen::Vector3d& q) {
+    const VoxelState a = raw.state(q), b = thick.state(q);
+    if (a != VoxelState::kUnknown) {
+      ASSERT_EQ(a, b) << q.transpose();  // observed voxels keep their state
+      return;
+    }
+    if (b == VoxelState::kUnknown) return;
+    ++changed;
+    if (q.z() < -0.45) return;  // below the floor: the floor's own shadow
+    bool behind = false;
+    for (const Eigen::Vector3d& o : sources) {
+      const Eigen::Vector3d u = (o - viewpoint).normalized();
+      const double along = (q - o).dot(u);
+      behind = behind || (along > -r && along <= 0.5 + r && ((q - o) - along * u).norm() <= r);
+    }
+    ++checked;
+    ASSERT_TRUE(behind) << q.transpose();
+  });
+  EXPECT_EQ(changed, thick.inferred_count());
+  EXPECT_GT(checked, 300u);
+
+  // Inside the pillar behind its front face: unknown raw, solid with the policy.
+  for (const double x : {2.25, 2.45}) {
+    EXPECT_EQ(raw.state({x, 0.0, 0.8}), VoxelState::kUnknown) << x;
+    EXPECT_EQ(thick.state({x, 0.0, 0.8}), VoxelState::kOccupied) << x;
+  }
+  // A path point 0.7 m behind the front face is free at a 0.3 m check only without it.
+  EXPECT_FALSE(raw.is_occupied_inflated({2.75, 0.0, 0.8}, 0.3));
+  EXPECT_TRUE(thick.is_occupied_inflated({2.75, 0.0, 0.8}, 0.3));
+  // Beyond the depth the shadow stays unknown (and free by the policy).
+  EXPECT_EQ(thick.state({2.85, 0.0, 0.8}), VoxelState::kUnknown);
+  // Beside the pillar, outside its shadow, the unknown air stays unknown.
+  ASSERT_EQ(raw.state({2.2, 0.45, 0.8}), VoxelState::kUnknown);
+  EXPECT_EQ(thick.state({2.2, 0.45, 0.8}), VoxelState::kUnknown);
+  // In front of the face nothing changes.
+  EXPECT_EQ(thick.state({1.5, 0.0, 0.8}), VoxelState::kFree);
+  EXPECT_FALSE(thick.is_occupied_inflated({1.5, 0.0, 0.8}, 0.3));
+}
+
 // The acceptance figures on a synthetic flight: >= 95 % of the observed obstacle
 // surface voxels occupied, <= 1 % of the observed free voxels occupied (ground truth from
 // the scene boxes, noise-free rays).

@@ -11,6 +11,7 @@ CorridorComponentConfig CorridorComponentConfig::load(const ConfigNode& root) {
   CorridorComponentConfig c;
   c.corridor = CorridorOptions::load(root);
   c.require_map = root.get<bool>("require_map", c.require_map);
+  c.map_policy = mapping::OccupancyPolicy::load(root.child("map_policy"), c.map_policy);
   return c;
 }
 
@@ -76,7 +77,7 @@ void CorridorComponent::on_map(const msg::OccupancyMap& map) {
   } else {
     try {
       view = mapping::OccupancyView::parse(std::span<const uint8_t>(map.octomap_binary()), map.resolution(), lo, hi,
-                                           mapping::OccupancyPolicy{}, &error);
+                                           config_.map_policy, &error);
     } catch (const std::exception& e) {  // e.g. bad_alloc on an absurd window
       error = e.what();
     }

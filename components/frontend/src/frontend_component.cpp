@@ -93,7 +93,7 @@ FrontendComponentConfig FrontendComponentConfig::load(const ConfigNode& root) {
                                            return v > 0.0 && v <= 30.0 ? "" : "a value in (0, 30]";
                                          });
   c.hold_duration_s = root.get<double>("hold_duration_s", c.hold_duration_s, in_range(0.1, 60.0));
-  c.map_policy = mapping::OccupancyPolicy::load(root.child("map_policy"));
+  c.map_policy = mapping::OccupancyPolicy::load(root.child("map_policy"), c.map_policy);
   c.use_force_estimate = root.get<bool>("use_force_estimate", c.use_force_estimate);
   c.force_envelope = root.get<double>("force_envelope", c.force_envelope,
                                       [](const double& v) -> std::string {

@@ -1,10 +1,12 @@
 #include "gust/mapping/occupancy_view.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <sstream>
 
 #include "gust/core/config.hpp"
+#include "gust/core/validate.hpp"
 
 namespace gust::mapping {
 
@@ -12,6 +14,8 @@ namespace {
 
 constexpr size_t kMaxHeaderBytes = 4096;
 constexpr int64_t kMaxCells = int64_t{1} << 26;  // 64 Mi voxels (a 12x12x6 m window: 0.86 Mi)
+// A voxel infer_hidden_occupied has marked (not a ray source itself, not unknown).
+constexpr uint8_t kInferredMark = 3;
 
 UnknownPolicy policy_from(const std::string& s) {
   return s == "occupied" ? UnknownPolicy::kOccupied : UnknownPolicy::kFree;
@@ -87,11 +91,18 @@ bool parse_header(std::span<const uint8_t> bytes, double resolution, size_t* nod
 
 }  // namespace
 
-OccupancyPolicy OccupancyPolicy::load(const ConfigNode& node) {
-  OccupancyPolicy p;
+OccupancyPolicy OccupancyPolicy::load(const ConfigNode& node) { return load(node, OccupancyPolicy{}); }
+
+OccupancyPolicy OccupancyPolicy::load(const ConfigNode& node, const OccupancyPolicy& defaults) {
+  OccupancyPolicy p = defaults;
   const auto rule = one_of({"free", "occupied"});
-  p.unknown_in_window = policy_from(node.get<std::string>("unknown_in_window", "free", rule));
-  p.outside_window = policy_from(node.get<std::string>("outside_window", "occupied", rule));
+  const auto name = [](UnknownPolicy u) { return u == UnknownPolicy::kOccupied ? "occupied" : "free"; };
+  p.unknown_in_window = policy_from(node.get<std::string>("unknown_in_window", name(p.unknown_in_window), rule));
+  p.outside_window = policy_from(node.get<std::string>("outside_window", name(p.outside_window), rule));
+  p.hidden_depth = node.get<double>("hidden_depth", p.hidden_depth);
+  if (!(std::isfinite(p.hidden_depth) && p.hidden_depth >= 0.0 &&
+        p.hidden_depth <= 2.0))
+    node.fail("hidden_depth", validate::num(p.hidden_depth) + ": must be in [0, 2] m");
   return p;
 }
 
@@ -237,6 +248,7 @@ std::optional<OccupancyView> OccupancyView::parse(std::span<const uint8_t> bytes
     *err = std::to_string(data.size() - dec.pos()) + " trailing bytes after the tree data";
     return std::nullopt;
   }
+  v.inferred_count_ = v.infer_hidden_occupied(0.5 * (v.min_bound() + v.max_bound()));
   for (uint8_t c : v.cells_) {
     v.occupied_count_ += c == static_cast<uint8_t>(VoxelState::kOccupied);
     v.free_count_ += c == static_cast<uint8_t>(VoxelState::kFree);
@@ -247,6 +259,52 @@ std::optional<OccupancyView> OccupancyView::parse(std::span<const uint8_t> bytes
 std::optional<OccupancyView> OccupancyView::parse(const MapSnapshot& s, const OccupancyPolicy& policy,
                                                   std::string* error) {
   return parse(s.octomap_binary, s.resolution, s.min_bound, s.max_bound, policy, error);
+}
+
+size_t OccupancyView::infer_hidden_occupied(const Eigen::Vector3d& viewpoint) {
+  const double depth = policy_.hidden_depth;
+  if (!(depth > 0.0) || !viewpoint.allFinite()) return 0;
+  // Half-voxel steps: a ray crosses no voxel without sampling it (bar corner grazes).
+  const int steps = static_cast<int>(std::ceil(2.0 * depth * inv_resolution_ - 1e-9));
+  constexpr auto kUnknown = static_cast<uint8_t>(VoxelState::kUnknown);
+  constexpr auto kFree = static_cast<uint8_t>(VoxelState::kFree);
+  constexpr auto kOccupied = static_cast<uint8_t>(VoxelState::kOccupied);
+  const int64_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
+  // The viewpoint in voxel units of the window (voxel (x, y, z) spans [x, x + 1) ...).
+  const Eigen::Vector3d eye = (viewpoint - box_.min_corner(resolution_)) * inv_resolution_;
+  std::vector<int64_t> sources;
+  for (size_t i = 0; i < cells_.size(); ++i)
+    if (cells_[i] == kOccupied) sources.push_back(static_cast<int64_t>(i));
+  std::vector<int64_t> inferred;
+  for (const int64_t i : sources) {
+    const int64_t x = i % nx, y = (i / nx) % ny, z = i / (nx * ny);
+    const double cx = static_cast<double>(x) + 0.5, cy = static_cast<double>(y) + 0.5,
+                 cz = static_cast<double>(z) + 0.5;
+    double dx = cx - eye.x(), dy = cy - eye.y(), dz = cz - eye.z();
+    const double n = std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (!(n > 1e-9)) continue;
+    const double s = 0.5 / n;  // half a voxel per step
+    dx *= s;
+    dy *= s;
+    dz *= s;
+    for (int k = 1; k <= steps; ++k) {
+      const double qx = cx + k * dx, qy = cy + k * dy, qz = cz + k * dz;
+      // Inside the window iff 0 <= q < n per axis (checked before truncating).
+      if (!(qx >= 0.0 && qy >= 0.0 && qz >= 0.0 && qx < static_cast<double>(nx) &&
+            qy < static_cast<double>(ny) && qz < static_cast<double>(nz)))
+        break;
+      const int64_t j = static_cast<int64_t>(qx) + nx * (static_cast<int64_t>(qy) + ny * static_cast<int64_t>(qz));
+      uint8_t& cell = cells_[static_cast<size_t>(j)];
+      if (cell == kFree) break;  // seen through: the obstacle ends before
+      if (cell == kUnknown) {
+        // Marked occupied only after every ray ran, so inferred voxels never cast rays.
+        cell = kInferredMark;
+        inferred.push_back(j);
+      }
+    }
+  }
+  for (const int64_t j : inferred) cells_[static_cast<size_t>(j)] = kOccupied;
+  return inferred.size();
 }
 
 int64_t OccupancyView::index_of(const Key3& k) const {

@@ -4,7 +4,8 @@
 //   reference_path (msg::ReferencePath, latched): every new path is covered at once with
 //     the current map. A path with no samples or a non-finite sample position is dropped
 //     and counted (the previous corridor stays latched).
-//   occupancy_map (msg::OccupancyMap, latched): decoded with OccupancyView::parse. A map
+//   occupancy_map (msg::OccupancyMap, latched): decoded with OccupancyView::parse (policy
+//     `map_policy`: hidden_depth 0.5 m behind each seen surface is an obstacle). A map
 //     that does not parse (or has a non-finite resolution / bounds) is dropped and counted;
 //     the previous map is kept. A map with the same revision and window as the current one
 //     is not decoded again (mapping's heartbeat). A new map triggers a rebuild of the
@@ -60,6 +61,11 @@ struct CorridorComponentConfig {
   // local boxes alone would then cross obstacles the NMPC must respect. false: build from
   // the boxes alone until a map arrives (bring-up without mapping). Key `require_map`.
   bool require_map = true;
+  // How the map is read (occupancy_view.hpp), section `map_policy`. Unknown voxels up to
+  // 0.5 m behind a seen surface are obstacles, as for the frontend: a polytope never
+  // reaches into the unseen back of an obstacle the path was planned around. The
+  // frontend's hidden_depth must be >= this one (its paths then always get a corridor).
+  mapping::OccupancyPolicy map_policy{mapping::UnknownPolicy::kFree, mapping::UnknownPolicy::kOccupied, 0.5};
 
   // Reads the whole file; throws ConfigError naming the key.
   static CorridorComponentConfig load(const ConfigNode& root);

@@ -28,7 +28,8 @@
 //     residual bound the state machine plans with (others counted, forces_without_nominal).
 //     The newest estimate per tick counts.
 //   occupancy_map (msg::OccupancyMap, latched): decoded into an OccupancyView (policy
-//     `map_policy`) and an InflatedViewChecker for the check radius: search.inflation_radius,
+//     `map_policy`: unknown free, outside the window occupied, hidden_depth 0.5 m behind
+//     each seen surface occupied) and an InflatedViewChecker for the check radius: search.inflation_radius,
 //     raised to search_check_radius() (clearance.hpp: the corridor's
 //     `corridor_inflation_radius`, the map's voxel, the sub-step spacing, the force
 //     envelope) when that is larger, so a path the front-end accepts always gets a corridor.
@@ -107,7 +108,10 @@ struct FrontendComponentConfig {
   // in (0, 30]. Below search.max_acc so the input stays feasible against a force.
   double hold_deceleration = 1.5;
   double hold_duration_s = 2.0;  // `hold_duration_s`, in [0.1, 60]: rest part of the HOLD path
-  mapping::OccupancyPolicy map_policy;  // section `map_policy` (occupancy_view.hpp)
+  // Section `map_policy` (occupancy_view.hpp). Unknown voxels up to 0.5 m behind a seen
+  // surface (from the vehicle) count as occupied: an obstacle's unseen back is solid, so a
+  // path never passes just behind a surface the camera saw from the front (issue 16).
+  mapping::OccupancyPolicy map_policy{mapping::UnknownPolicy::kFree, mapping::UnknownPolicy::kOccupied, 0.5};
   // false: external_force is ignored and the search plans with zero nominal force (the
   // force-unaware baseline of the paper's Table II). `use_force_estimate`.
   bool use_force_estimate = true;

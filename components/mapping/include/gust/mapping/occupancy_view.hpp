@@ -9,13 +9,26 @@
 // Unknown-space policy (OccupancyPolicy), defaults and why:
 //  - unknown voxels INSIDE the window are FREE. A depth camera leaves most of the window
 //    unobserved (behind obstacles, outside the field of view); a local planner that calls
-//    that occupied finds no path after the first scan. Being optimistic is safe here
-//    because the stack replans when newly mapped obstacles hit the path, and the NMPC only
-//    flies the near part of the path that the camera has seen.
+//    that occupied finds no path after the first scan (a depth camera reports no free
+//    space along rays without a return, so even open space ahead is mostly unknown).
+//    Being optimistic is safe here because the stack replans when newly mapped obstacles
+//    hit the path, except right behind a surface: see hidden_depth.
 //  - everything OUTSIDE the window is OCCUPIED. The map makes no claim there (far content
 //    may have been pruned), so a search must stay inside the window and end at its
 //    boundary; treating it as free would let a path leave the mapped region unchecked.
 // Both are configurable per consumer (e.g. a conservative corridor: unknown occupied).
+//  - unknown voxels just BEHIND an occupied one, as seen from the vehicle, are OCCUPIED
+//    (`hidden_depth`, default 0: off). A depth camera sees an obstacle's near face only;
+//    its back is unknown, so "unknown is free" let a path pass a tree close behind its
+//    visible surface, through the trunk, until the far face came into view at close
+//    range. From every occupied voxel a ray runs away from the viewpoint (the window's
+//    centre: the vehicle, MapBuilder::serialize_window) for hidden_depth metres, and the
+//    unknown voxels it crosses become occupied; it stops at the first free voxel (the
+//    back was seen there) or the window's edge. Only the shadow side grows: the space in
+//    front of and beside a surface is unchanged, so gaps seen from the front stay open
+//    (an isotropic growth into unknown space closed them: the air beside a tree is mostly
+//    unknown too, since rays without a return clear nothing). The released frontend and
+//    corridor use 0.5 m (the trees of the scenarios are up to 0.7 m thick).
 #pragma once
 
 #include <Eigen/Core>
@@ -41,9 +54,15 @@ enum class UnknownPolicy : uint8_t { kFree, kOccupied };
 struct OccupancyPolicy {
   UnknownPolicy unknown_in_window = UnknownPolicy::kFree;    // key `unknown_in_window`
   UnknownPolicy outside_window = UnknownPolicy::kOccupied;  // key `outside_window`
+  // m, depth behind every occupied voxel (away from the viewpoint) whose unknown voxels
+  // become occupied (state() says so too). Key `hidden_depth`, in [0, 2]; 0: off.
+  double hidden_depth = 0.0;
 
-  // Keys `unknown_in_window`, `outside_window`: "free" or "occupied". Throws ConfigError.
+  // Keys `unknown_in_window`, `outside_window`: "free" or "occupied";
+  // `hidden_depth`: m in [0, 2]. Throws ConfigError.
   static OccupancyPolicy load(const ConfigNode& node);
+  // Absent keys keep `defaults`.
+  static OccupancyPolicy load(const ConfigNode& node, const OccupancyPolicy& defaults);
 };
 
 class OccupancyView {
@@ -85,12 +104,18 @@ class OccupancyView {
   const OccupancyPolicy& policy() const { return policy_; }
   size_t occupied_count() const { return occupied_count_; }
   size_t free_count() const { return free_count_; }
+  // Unknown voxels made occupied by OccupancyPolicy::hidden_depth (included in
+  // occupied_count()).
+  size_t inferred_count() const { return inferred_count_; }
 
  private:
   OccupancyView() = default;
   // Index of an in-window key, or -1.
   int64_t index_of(const Key3& k) const;
   bool blocked_key(const Key3& k) const;
+  // OccupancyPolicy::hidden_depth from `viewpoint` (m, world); returns the voxels it made
+  // occupied.
+  size_t infer_hidden_occupied(const Eigen::Vector3d& viewpoint);
 
   double resolution_ = 0.1;
   double inv_resolution_ = 10.0;
@@ -100,6 +125,7 @@ class OccupancyView {
   std::vector<uint8_t> cells_;  // VoxelState per voxel, x fastest
   size_t occupied_count_ = 0;
   size_t free_count_ = 0;
+  size_t inferred_count_ = 0;
 };
 
 const char* to_string(VoxelState s);
