@@ -16,7 +16,6 @@
 //  - everything OUTSIDE the window is OCCUPIED. The map makes no claim there (far content
 //    may have been pruned), so a search must stay inside the window and end at its
 //    boundary; treating it as free would let a path leave the mapped region unchecked.
-// Both are configurable per consumer (e.g. a conservative corridor: unknown occupied).
 //  - unknown voxels just BEHIND an occupied one, as seen from the vehicle, are OCCUPIED
 //    (`hidden_depth`, default 0: off). A depth camera sees an obstacle's near face only;
 //    its back is unknown, so "unknown is free" let a path pass a tree close behind its
@@ -29,6 +28,7 @@
 //    (an isotropic growth into unknown space closed them: the air beside a tree is mostly
 //    unknown too, since rays without a return clear nothing). The released frontend and
 //    corridor use 0.5 m (the trees of the scenarios are up to 0.7 m thick).
+// All three are configurable per consumer (e.g. a conservative corridor: unknown occupied).
 #pragma once
 
 #include <Eigen/Core>
