@@ -199,6 +199,52 @@ TEST(ClearanceRule, EveryFrontEndPathGetsACorridorWithTheShippedMapPolicy) {
   EXPECT_EQ(o.refused, 0) << o.first_refusal;
 }
 
+// Issue 16 (Table II's collision at 3 m/s²): a pillar scanned from one side holds only its
+// near face in the map. A path from one side of it to the other then runs just behind that
+// face, through space the real pillar's back half fills to within 0.1 m, when unknown space
+// is free; with the shipped hidden_depth it keeps the check radius from the real pillar.
+TEST(HiddenDepth, APathPastAPillarSeenFromOneSideKeepsClearOfItsUnseenBack) {
+  const Eigen::Vector2d axis(2.0, 0.0);
+  constexpr double kRadius = 0.3;
+  std::vector<Eigen::Vector3d> face;  // the half facing the scan centre (0, 0, 1.5)
+  for (double z = 0.0; z < 3.0; z += 0.04)
+    for (int a = 0; a < 48; ++a) {
+      const Eigen::Vector2d u(std::cos(2 * M_PI * a / 48), std::sin(2 * M_PI * a / 48));
+      if (u.dot(kCenter.head<2>() - axis) > 0) face.emplace_back(axis.x() + kRadius * u.x(), axis.y() + kRadius * u.y(), z);
+    }
+  std::string error;
+  const auto snapshot = test_worlds::scan_snapshot(face, kCenter, kHalf, kVoxel, &error);
+  ASSERT_TRUE(snapshot) << error;
+  // Clearance of the path's samples from the real pillar's surface.
+  const auto clearance = [&](const mapping::OccupancyPolicy& policy, std::string* what) {
+    auto view = mapping::OccupancyView::parse(*snapshot, policy, &error);
+    EXPECT_TRUE(view) << error;
+    const SearchOptions o;
+    InflatedViewChecker checker(*view, o.inflation_radius);
+    KinodynamicAstar astar(o);
+    SearchProblem p;
+    p.start_p = {2.4, -1.6, 1.5};
+    p.goal_p = {2.4, 1.6, 1.5};
+    SearchResult result;
+    const SearchSummary s = astar.search(p, checker, &result);
+    EXPECT_TRUE(s.reaches_goal) << s.brief();
+    double worst = 1e9;
+    for (const PathPoint& pt : result.sample_uniform(kReferenceDt).points)
+      worst = std::min(worst, (pt.p.head<2>() - axis).norm() - kRadius);
+    *what = s.brief();
+    return worst;
+  };
+  std::string raw_search, shipped_search;
+  const double raw = clearance(mapping::OccupancyPolicy{}, &raw_search);
+  // The shipped frontend's policy (FrontendComponentConfig's default, checked in component_test).
+  const mapping::OccupancyPolicy shipped_policy{mapping::UnknownPolicy::kFree, mapping::UnknownPolicy::kOccupied, 0.5};
+  const double shipped = clearance(shipped_policy, &shipped_search);
+  // The body's radius is 0.22 m: the first path's body would touch the pillar's back.
+  EXPECT_LT(raw, 0.22) << "unknown free: the path runs just behind the seen face (" << raw_search << ")";
+  EXPECT_GT(shipped, 0.3) << shipped_search;
+  std::printf("half-seen pillar: path clearance %.3f m (unknown free), %.3f m (hidden_depth 0.5)\n", raw, shipped);
+}
+
 TEST(ClearanceRule, EqualRadiiWithCoarseSubstepsAreRefused) {
   const Outcome o = run(/*rule=*/false, 40);
   EXPECT_GT(o.paths, 100);
