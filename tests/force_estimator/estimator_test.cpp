@@ -142,12 +142,17 @@ TEST(Estimator, ACommandedThrustFeedsTheSameDynamicsAsRotorSpeeds) {
   Hover a, b;
   a.force = b.force = Vec3(0, 0, -1.0);
   b.commanded_thrust = true;
+  // Equal estimates need equal iterations: the 20 ms wall-time cap cut a slow solve (under
+  // a sanitizer, on a loaded machine) at another iteration than its twin.
+  a.cfg.max_solve_time_s = b.cfg.max_solve_time_s = 10.0;
   SlidingWindowEstimator ea(a.cfg), eb(b.cfg);
   std::vector<ForceEstimate> oa, ob;
   a.run(&ea, 0, 4 * kNsPerSec, &oa);
   b.run(&eb, 0, 4 * kNsPerSec, &ob);
   ASSERT_EQ(oa.size(), ob.size());
-  for (size_t i = 0; i < oa.size(); ++i) EXPECT_TRUE(oa[i].force.isApprox(ob[i].force, 1e-9)) << i;
+  for (size_t i = 0; i < oa.size(); ++i)
+    EXPECT_TRUE(oa[i].force.isApprox(ob[i].force, 1e-9))
+        << i << ": " << oa[i].force.transpose() << " vs " << ob[i].force.transpose();
   EXPECT_NEAR(ob.back().force.z(), -1.0, 0.08);
   eb.add_commanded_thrust(5 * kNsPerSec, std::nan(""));
   eb.add_commanded_thrust(5 * kNsPerSec, -1.0);
