@@ -336,20 +336,18 @@ TEST(CorridorComponent, WithoutAMapBuildsFromThePathThenRebuildsWhenObstaclesArr
 }
 
 TEST(CorridorComponentConfig, BadValueNamesTheKey) {
-  auto root = ConfigNode::load_string("polytope: {inflation_radius: -1}\n", "corridor.yaml");
-  try {
-    CorridorComponentConfig::load(root);
-    FAIL() << "accepted a negative radius";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("inflation_radius"), std::string::npos) << e.what();
-  }
-  auto policy = ConfigNode::load_string("map_policy: {hidden_depth: 3}\n", "corridor.yaml");
-  try {
-    CorridorComponentConfig::load(policy);
-    FAIL() << "accepted 3 m";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("map_policy.hidden_depth"), std::string::npos) << e.what();
-  }
+  const auto error = [](const std::string& yaml) {
+    try {
+      CorridorComponentConfig::load(ConfigNode::load_string(yaml, "corridor.yaml"));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string radius = error("polytope: {inflation_radius: -1}\n");
+  EXPECT_NE(radius.find("inflation_radius"), std::string::npos) << radius;
+  const std::string depth = error("map_policy: {hidden_depth: 3}\n");
+  EXPECT_NE(depth.find("map_policy.hidden_depth"), std::string::npos) << depth;
   auto unknown = ConfigNode::load_string("seed_lenght: 1.0\n", "corridor.yaml");
   CorridorComponentConfig::load(unknown);
   EXPECT_THROW(unknown.finish(), ConfigError);

@@ -29,8 +29,8 @@
 //     The newest estimate per tick counts.
 //   occupancy_map (msg::OccupancyMap, latched): decoded into an OccupancyView (policy
 //     `map_policy`: unknown free, outside the window occupied, hidden_depth 0.5 m behind
-//     each seen surface occupied) and an InflatedViewChecker for the check radius: search.inflation_radius,
-//     raised to search_check_radius() (clearance.hpp: the corridor's
+//     each seen surface occupied) and an InflatedViewChecker for the check radius:
+//     search.inflation_radius, raised to search_check_radius() (clearance.hpp: the corridor's
 //     `corridor_inflation_radius`, the map's voxel, the sub-step spacing, the force
 //     envelope) when that is larger, so a path the front-end accepts always gets a corridor.
 //     A map that does not parse is dropped and counted; the previous view stays in use.
