@@ -25,8 +25,9 @@ using gust::testing::tail;
 // for the RTPS-level encoding of a full message. scripts/security's governance protects
 // each submessage (metadata and data ENCRYPT) and not the whole message.
 //
-// A known Fast DDS 2.9 defect: in about 2 of 9 runs on the 2-core machine the secure
-// depth_points stream from gust_sim never reached gust_mapping (the mapping stopped after
+// A known Fast DDS 2.9 defect: this test failed in 2 of 9 suite runs on the 2-core machine;
+// in the one whose log was kept the secure depth_points stream from gust_sim never reached
+// gust_mapping (the mapping stopped after
 // "0 clouds accepted", no security error logged; every other topic flowed), so the
 // frontend never planned and the vehicle held at the start (safe, but no flight). The
 // two-host secure flight shows the same symptom (docs/security.md). Such a run is flown
